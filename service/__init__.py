@@ -1,0 +1,1 @@
+"""SewingLDM-serve runtime: the pattern format and inference (numpy + onnxruntime, never torch)."""

@@ -1,0 +1,134 @@
+"""The `sewingldm` command line: pattern tools of the runtime, plus the commands that packages add.
+
+Runtime commands live here (numpy only). Training and evaluation commands are contributed by
+`model_export` through the `sewingldm.commands` entry-point group, so the runtime never imports torch.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from importlib.metadata import entry_points
+from pathlib import Path
+
+import numpy as np
+
+from .pattern.compare import compare_patterns
+from .pattern.render import VIEWS, render_png, render_svg
+from .pattern.representation import RepresentationError, decode_pattern, encode_pattern
+from .pattern.spec import SpecificationError, dump_specification, load_specification
+from .pattern.validation import validate_specification
+
+
+def specification_files(root: Path) -> list[Path]:
+    """Every `*_specification.json` under a folder (or the file itself), sorted."""
+    if root.is_file():
+        return [root]
+    return sorted(root.rglob("*_specification.json"))
+
+
+def pattern_id(path: Path) -> str:
+    """`<id>` of `<id>_specification.json` (the folder name for a bare `specification.json`)."""
+    stem = path.name[: -len("_specification.json")] if path.name.endswith("_specification.json") else path.stem
+    return stem or path.parent.name
+
+
+def cmd_validate(args) -> int:
+    invalid = 0
+    for name in args.files:
+        try:
+            problems = [str(p) for p in validate_specification(load_specification(name))]
+        except SpecificationError as error:
+            problems = [f"{where}: {what}" for where, what in error.problems]
+        if problems:
+            invalid += 1
+            print(f"{name}: INVALID")
+            for problem in problems:
+                print(f"  {problem}")
+        elif not args.quiet:
+            print(f"{name}: valid")
+    print(f"{len(args.files)} patterns, {len(args.files) - invalid} valid, {invalid} invalid")
+    return 1 if invalid else 0
+
+
+def cmd_render(args) -> int:
+    try:
+        spec = load_specification(args.file)
+    except SpecificationError as error:
+        print(f"{args.file}: {error}", file=sys.stderr)
+        return 1
+    out = Path(args.out)
+    if out.suffix.lower() == ".svg":
+        out.write_text(render_svg(spec, args.view, args.width), encoding="utf-8")
+    elif out.suffix.lower() == ".png":
+        out.write_bytes(render_png(spec, args.view, args.width))
+    else:
+        print(f"--out must end in .svg or .png, not {out.suffix!r}", file=sys.stderr)
+        return 2
+    print(f"wrote {out} ({args.view} view)")
+    return 0
+
+
+def cmd_roundtrip(args) -> int:
+    from tqdm import tqdm
+
+    files = specification_files(Path(args.dir))
+    out_dir = Path(args.out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    exact = failed = 0
+    worst_vertex = worst_world = worst_curvature = 0.0
+    for path in tqdm(files, desc="roundtrip", unit="pattern", disable=not sys.stderr.isatty()):
+        try:
+            spec = load_specification(path)
+            decoded = decode_pattern(encode_pattern(spec, max_edges=None))
+        except (SpecificationError, RepresentationError) as error:
+            failed += 1
+            print(f"{path}: cannot encode: {error}", file=sys.stderr)
+            continue
+        dump_specification(decoded, out_dir / f"{pattern_id(path)}_specification.json")
+        diff = compare_patterns(spec, decoded)
+        worst_vertex = max(worst_vertex, diff.vertex_error_cm, diff.world_error_cm)
+        worst_curvature = max(worst_curvature, diff.curvature_error)
+        if diff.exact:
+            exact += 1
+        else:
+            print(f"{path}: not exact: {diff}", file=sys.stderr)
+    print(f"roundtrip: {len(files)} patterns, {exact} exact, {failed} failed to encode, "
+          f"worst vertex error {worst_vertex:.3g} cm, worst curvature error {worst_curvature:.3g}")
+    return 0 if exact == len(files) else 1
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sewingldm", description="SewingLDM sewing-pattern tools")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    p = commands.add_parser("validate", help="validate specification JSON files (exit 1 when any is invalid)")
+    p.add_argument("files", nargs="+")
+    p.add_argument("--quiet", action="store_true", help="print only the invalid files")
+    p.set_defaults(run=cmd_validate)
+
+    p = commands.add_parser("render", help="render a pattern to SVG or PNG")
+    p.add_argument("file")
+    p.add_argument("--out", required=True, help="X.svg or X.png")
+    p.add_argument("--view", choices=VIEWS, default="flat")
+    p.add_argument("--width", type=int, default=800, help="picture width in pixels")
+    p.set_defaults(run=cmd_render)
+
+    p = commands.add_parser("roundtrip", help="encode every *_specification.json under DIR to the tensor and back")
+    p.add_argument("dir")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=cmd_roundtrip)
+
+    for entry in entry_points(group="sewingldm.commands"):
+        entry.load()(commands)  # each plugin adds its own subcommands
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

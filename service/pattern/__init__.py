@@ -1,0 +1,1 @@
+"""The GarmentCode pattern format: schema, geometry, validation, the extended edge representation, rendering."""

@@ -1,0 +1,122 @@
+"""Edge geometry in GarmentCode's convention, as pure functions over numpy arrays (units: cm).
+
+A relative control point (t, s) of an edge from `start` to `end` sits at
+    start + t * (end - start) + s * left_normal,   left_normal = (-dy, dx) of (end - start)
+so `s` is a fraction of the edge length. A circular arc is given by its radius (cm) and two flags:
+`large_arc` picks the longer of the two arcs through the endpoints, and `right` means the arc bulges to
+the right of start -> end (the side of (dy, -dx)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+STRAIGHT, QUADRATIC, CUBIC, CIRCLE = "straight", "quadratic", "cubic", "circle"
+CURVE_TYPES = (STRAIGHT, QUADRATIC, CUBIC, CIRCLE)
+
+
+def left_normal(vector: np.ndarray) -> np.ndarray:
+    """(-dy, dx): the edge vector turned 90 degrees counterclockwise, same length."""
+    return np.stack([-vector[..., 1], vector[..., 0]], axis=-1)
+
+
+def relative_to_absolute(start: np.ndarray, end: np.ndarray, relative: np.ndarray) -> np.ndarray:
+    """Control points (k, 2) in relative edge coordinates -> absolute 2D points (k, 2)."""
+    edge = end - start
+    return start + relative[..., :1] * edge + relative[..., 1:2] * left_normal(edge)
+
+
+def absolute_to_relative(start: np.ndarray, end: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Absolute 2D control points (k, 2) -> relative edge coordinates (k, 2); the inverse of `relative_to_absolute`."""
+    edge = end - start
+    length_sq = float(edge @ edge)
+    offset = points - start
+    return np.stack([offset @ edge, offset @ left_normal(edge)], axis=-1) / length_sq
+
+
+def circle_center(start: np.ndarray, end: np.ndarray, radius: float, large_arc: bool, right: bool) -> np.ndarray:
+    """The centre of the arc of `radius` from start to end; the radius is clamped to half the chord if shorter."""
+    chord = end - start
+    length = float(np.hypot(chord[0], chord[1]))
+    bulge_dir = (-left_normal(chord) if right else left_normal(chord)) / length
+    half = length / 2.0
+    height = float(np.sqrt(max(radius * radius - half * half, 0.0)))
+    middle = (start + end) / 2.0
+    # A small arc has its centre on the side away from the bulge, a large arc on the bulge side.
+    return middle + bulge_dir * (height if large_arc else -height)
+
+
+def circle_arc_angles(start: np.ndarray, end: np.ndarray, radius: float, large_arc: bool, right: bool):
+    """(centre, start angle, signed sweep) in radians; the sweep is negative when the arc runs clockwise."""
+    center = circle_center(start, end, radius, large_arc, right)
+    a0 = np.arctan2(start[1] - center[1], start[0] - center[0])
+    a1 = np.arctan2(end[1] - center[1], end[0] - center[0])
+    sweep = (a1 - a0) % (2 * np.pi)  # counterclockwise sweep in [0, 2pi)
+    # Walking counterclockwise around the centre keeps the centre on the left: the arc then bulges right.
+    if not right:
+        sweep = sweep - 2 * np.pi
+    return center, a0, sweep
+
+
+def circle_from_points(start: np.ndarray, end: np.ndarray, through: np.ndarray):
+    """The (radius, large_arc, right) of the arc from start to end through a third point."""
+    a = start - through
+    b = end - through
+    det = 2.0 * (a[0] * b[1] - a[1] * b[0])
+    aa, bb = a @ a, b @ b
+    center = through + np.array([(b[1] * aa - a[1] * bb) / det, (a[0] * bb - b[0] * aa) / det])
+    radius = float(np.hypot(*(start - center)))
+    chord = end - start
+    side = float(left_normal(chord) @ (through - (start + end) / 2.0))
+    right = side < 0
+    center_side = float(left_normal(chord) @ (center - (start + end) / 2.0))
+    large_arc = (center_side < 0) == right  # the centre lies on the bulge side only for the large arc
+    return radius, bool(large_arc), bool(right)
+
+
+def bezier_points(control: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Points of the Bezier curve with control polygon (k, 2) at parameters t (m,) -> (m, 2), by de Casteljau."""
+    points = np.broadcast_to(control, (t.shape[0],) + control.shape).copy()  # (m, k, 2)
+    tt = t[:, None, None]
+    for _ in range(control.shape[0] - 1):
+        points = (1 - tt) * points[:, :-1] + tt * points[:, 1:]
+    return points[:, 0]
+
+
+def sample_edge(start, end, curve_type: str, params, n: int = 16) -> np.ndarray:
+    """Points along an edge from start to end inclusive: (2, 2) for a straight edge, (n + 1, 2) for a curve.
+
+    `params` is the curvature as in the JSON: [[t, s]] quadratic, [[t1, s1], [t2, s2]] cubic, [radius, large_arc, right] circle.
+    """
+    start = np.asarray(start, dtype=np.float64)
+    end = np.asarray(end, dtype=np.float64)
+    if curve_type == STRAIGHT:
+        return np.stack([start, end])
+    t = np.linspace(0.0, 1.0, n + 1)
+    if curve_type in (QUADRATIC, CUBIC):
+        controls = relative_to_absolute(start, end, np.asarray(params, dtype=np.float64).reshape(-1, 2))
+        return bezier_points(np.vstack([start, controls, end]), t)
+    if curve_type == CIRCLE:
+        radius, large_arc, right = float(params[0]), bool(params[1]), bool(params[2])
+        center, a0, sweep = circle_arc_angles(start, end, radius, large_arc, right)
+        r = float(np.hypot(*(start - center)))
+        angles = a0 + sweep * t
+        points = center + r * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        points[0], points[-1] = start, end  # the clamped radius must not move the endpoints
+        return points
+    raise ValueError(f"unknown curvature type {curve_type!r}")
+
+
+def edge_length(start, end, curve_type: str, params, n: int = 64) -> float:
+    """Length of an edge in cm: exact for lines and arcs, a fine polyline for Beziers."""
+    start = np.asarray(start, dtype=np.float64)
+    end = np.asarray(end, dtype=np.float64)
+    if curve_type == STRAIGHT:
+        return float(np.hypot(*(end - start)))
+    if curve_type == CIRCLE:
+        _, _, sweep = circle_arc_angles(start, end, float(params[0]), bool(params[1]), bool(params[2]))
+        chord = float(np.hypot(*(end - start)))
+        radius = max(float(params[0]), chord / 2.0)
+        return float(abs(sweep) * radius)
+    points = sample_edge(start, end, curve_type, params, n)
+    return float(np.sum(np.hypot(*np.diff(points, axis=0).T)))

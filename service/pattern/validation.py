@@ -1,0 +1,205 @@
+"""Validation of GarmentCode patterns with structured problems: where (a JSON path) and what is wrong.
+
+A valid pattern can be sewn: every panel is one closed, simple loop of at least three edges with finite
+numbers and a real area, every curve is well defined, and every stitch joins two existing edges, each
+edge at most once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import curves
+from .spec import Panel, Specification, SpecificationError, parse_specification
+
+MIN_EDGE_LENGTH_CM = 1e-4
+MIN_AREA_CM2 = 0.5
+# GarmentCode itself emits a few outlines whose darts poke a few mm past a curve (0.13 cm^2 at most in the
+# shared data); a fold that small sews and simulates, so a crossing is a problem only past this much overlap.
+MAX_FOLD_AREA_CM2 = 0.5
+CURVE_SAMPLES = 12  # points per curved edge for the self-intersection test
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One reason a pattern is invalid."""
+
+    where: str
+    what: str
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.what}"
+
+
+def _finite(values) -> bool:
+    return all(math.isfinite(v) for v in np.asarray(values, dtype=np.float64).ravel())
+
+
+def outline(panel: Panel, samples: int = CURVE_SAMPLES) -> np.ndarray:
+    """The panel's closed outline (M, 2), curves sampled, without repeating the first point."""
+    vertices = np.asarray(panel.vertices, dtype=np.float64)
+    pieces = []
+    for edge in panel.edges:
+        start, end = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
+        c = edge.curvature
+        points = curves.sample_edge(start, end, c.type if c else curves.STRAIGHT, c.params if c else None, samples)
+        pieces.append(points[:-1])
+    return np.concatenate(pieces) if pieces else np.zeros((0, 2))
+
+
+def polygon_area(points: np.ndarray) -> float:
+    """Signed area (cm^2) of a closed polygon (M, 2); positive when counterclockwise."""
+    x, y = points[:, 0], points[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
+    """Pairs of non-adjacent segments of the closed polygon (M, 2) that cross; segment i runs from point i to i + 1."""
+    a = points
+    b = np.roll(points, -1, axis=0)
+    m = len(points)
+    i, j = np.triu_indices(m, k=2)
+    keep = ~((i == 0) & (j == m - 1))  # the last segment touches the first
+    i, j = i[keep], j[keep]
+    # Bounding boxes first: most pairs are far apart.
+    lo, hi = np.minimum(a, b), np.maximum(a, b)  # (M, 2)
+    near = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    i, j = i[near], j[near]
+
+    def orient(p, q, r):
+        return (q[:, 0] - p[:, 0]) * (r[:, 1] - p[:, 1]) - (q[:, 1] - p[:, 1]) * (r[:, 0] - p[:, 0])
+
+    d1, d2 = orient(a[i], b[i], a[j]), orient(a[i], b[i], b[j])
+    d3, d4 = orient(a[j], b[j], a[i]), orient(a[j], b[j], b[i])
+    cross = (d1 * d2 < 0) & (d3 * d4 < 0)
+    return list(zip(i[cross].tolist(), j[cross].tolist()))
+
+
+def winding_numbers(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
+    """Winding number (q,) of the closed polygon (M, 2) around each query point (q, 2)."""
+    a, b = points, np.roll(points, -1, axis=0)  # segment starts and ends (M, 2)
+    qx, qy = queries[:, :1], queries[:, 1:]  # (q, 1)
+    upward = (a[:, 1] <= qy) & (b[:, 1] > qy)  # (q, M)
+    downward = (a[:, 1] > qy) & (b[:, 1] <= qy)
+    side = (b[:, 0] - a[:, 0]) * (qy - a[:, 1]) - (qx - a[:, 0]) * (b[:, 1] - a[:, 1])  # > 0: query left of segment
+    return (upward & (side > 0)).sum(axis=1) - (downward & (side < 0)).sum(axis=1)
+
+
+def fold_area(points: np.ndarray, max_cells: int = 250_000) -> float:
+    """Area (cm^2) that a self-intersecting outline (M, 2) covers the wrong way: winding neither 0 nor the loop's own sign."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    cell = max(0.05, float(np.sqrt(np.prod(hi - lo) / max_cells)))
+    xs, ys = np.arange(lo[0] + cell / 2, hi[0], cell), np.arange(lo[1] + cell / 2, hi[1], cell)
+    grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)  # (G, 2) cell centres
+    orientation = 1 if polygon_area(points) > 0 else -1
+    wrong = 0
+    for chunk in range(0, len(grid), 8192):
+        w = winding_numbers(points, grid[chunk:chunk + 8192])
+        wrong += int(np.count_nonzero((w != 0) & (w != orientation)))
+    return wrong * cell * cell
+
+
+def validate_panel(name: str, panel: Panel) -> list[Problem]:
+    """Problems of one panel."""
+    where = f"pattern.panels.{name}"
+    problems: list[Problem] = []
+    if not (_finite(panel.translation) and _finite(panel.rotation)):
+        problems.append(Problem(where, "translation and rotation must be finite numbers"))
+    if panel.vertices and not _finite(panel.vertices):
+        problems.append(Problem(f"{where}.vertices", "vertex coordinates must be finite numbers"))
+    if len(panel.edges) < 3:
+        problems.append(Problem(f"{where}.edges", f"a panel needs at least 3 edges, it has {len(panel.edges)}"))
+    num_vertices = len(panel.vertices)
+    for k, edge in enumerate(panel.edges):
+        if not all(0 <= v < num_vertices for v in edge.endpoints):
+            problems.append(Problem(f"{where}.edges.{k}.endpoints", f"{list(edge.endpoints)} is outside the {num_vertices} vertices"))
+    if problems:
+        return problems
+
+    edges = panel.edges
+    for k, edge in enumerate(edges):
+        following = edges[(k + 1) % len(edges)]
+        if edge.endpoints[1] != following.endpoints[0]:
+            problems.append(Problem(
+                f"{where}.edges.{k}",
+                f"the loop is open: edge {k} ends at vertex {edge.endpoints[1]}, "
+                f"edge {(k + 1) % len(edges)} starts at vertex {following.endpoints[0]}",
+            ))
+    used = {v for e in edges for v in e.endpoints}
+    if len(used) != len(edges):
+        problems.append(Problem(f"{where}.edges", "the edges must visit each vertex of the loop exactly once"))
+
+    vertices = np.asarray(panel.vertices, dtype=np.float64)
+    for k, edge in enumerate(edges):
+        start, end = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
+        chord = float(np.hypot(*(end - start)))
+        at = f"{where}.edges.{k}"
+        if chord < MIN_EDGE_LENGTH_CM:
+            problems.append(Problem(at, f"zero-length edge ({chord:.2g} cm)"))
+        c = edge.curvature
+        if c is None:
+            continue
+        if not _finite(c.params[0] if c.type == "circle" else c.params):
+            problems.append(Problem(f"{at}.curvature", "curvature parameters must be finite numbers"))
+        elif c.type == "circle":
+            radius = c.params[0]
+            if radius <= 0:
+                problems.append(Problem(f"{at}.curvature", f"circle radius must be positive, it is {radius}"))
+            elif radius < chord / 2 * (1 - 1e-6) - 1e-6:
+                problems.append(Problem(f"{at}.curvature", f"circle radius {radius:.4g} cm is shorter than half the chord ({chord / 2:.4g} cm)"))
+    if problems:
+        return problems
+
+    points = outline(panel)
+    area = polygon_area(points)
+    if abs(area) < MIN_AREA_CM2:
+        problems.append(Problem(where, f"degenerate panel: area {abs(area):.3g} cm^2"))
+    crossings = self_intersections(points)
+    if crossings:
+        folded = fold_area(points)
+        if folded > MAX_FOLD_AREA_CM2:
+            problems.append(Problem(where, f"the outline intersects itself ({len(crossings)} crossing segment pairs, {folded:.3g} cm^2 folded over)"))
+    return problems
+
+
+def validate_specification(spec: Specification) -> list[Problem]:
+    """All problems of a parsed specification; an empty list means valid."""
+    problems: list[Problem] = []
+    panels = spec.pattern.panels
+    if not panels:
+        problems.append(Problem("pattern.panels", "a pattern needs at least one panel"))
+    for name, panel in panels.items():
+        problems += validate_panel(name, panel)
+    stitched: dict[tuple[str, int], int] = {}
+    for number, stitch in enumerate(spec.pattern.stitches):
+        sides = stitch[:2]
+        for side_number, side in enumerate(sides):
+            at = f"pattern.stitches.{number}.{side_number}"
+            if side.panel not in panels:
+                problems.append(Problem(at, f"no panel named {side.panel!r}"))
+            elif not 0 <= side.edge < len(panels[side.panel].edges):
+                problems.append(Problem(at, f"panel {side.panel!r} has no edge {side.edge}"))
+            else:
+                key = (side.panel, side.edge)
+                if key in stitched:
+                    problems.append(Problem(at, f"edge {side.edge} of {side.panel!r} is already stitched by stitch {stitched[key]}"))
+                stitched.setdefault(key, number)
+        if (sides[0].panel, sides[0].edge) == (sides[1].panel, sides[1].edge):
+            problems.append(Problem(f"pattern.stitches.{number}", "a stitch must join two different edges"))
+    unknown = [n for n in spec.pattern.panel_order if n not in panels]
+    if unknown:
+        problems.append(Problem("pattern.panel_order", f"names no panel: {unknown}"))
+    return problems
+
+
+def validate_document(document: Any) -> tuple[Specification | None, list[Problem]]:
+    """Parse and validate a decoded JSON value: (the specification or None, its problems)."""
+    try:
+        spec = parse_specification(document)
+    except SpecificationError as error:
+        return None, [Problem(where, what) for where, what in error.problems]
+    return spec, validate_specification(spec)

@@ -1,0 +1,74 @@
+import math
+
+import pytest
+
+from conftest import needs_shared_data
+from service.pattern.spec import parse_specification
+from service.pattern.validation import validate_document, validate_specification
+
+
+def test_every_shared_sample_is_valid(shared_specs):
+    invalid = {str(path): validate_specification(spec) for path, spec in shared_specs}
+    invalid = {k: v for k, v in invalid.items() if v}
+    assert not invalid
+
+
+def test_hand_made_pattern_is_valid(skirt_spec):
+    assert validate_specification(skirt_spec) == []
+
+
+def _front(document):
+    return document["pattern"]["panels"]["skirt_front"]
+
+
+CORRUPTIONS = {
+    "open loop": (lambda d: _front(d)["edges"][1].update(endpoints=[1, 3]), "loop is open"),
+    "endpoint out of range": (lambda d: _front(d)["edges"][3].update(endpoints=[3, 9]), "outside the"),
+    "non-finite vertex": (lambda d: _front(d)["vertices"][2].__setitem__(0, math.nan), "finite"),
+    "infinite translation": (lambda d: _front(d)["translation"].__setitem__(1, math.inf), "finite"),
+    "two edges": (lambda d: _front(d).update(edges=_front(d)["edges"][:2]), "at least 3 edges"),
+    "stitch names a missing panel": (lambda d: d["pattern"]["stitches"][0][0].update(panel="sleeve"), "no panel named"),
+    "stitch names a missing edge": (lambda d: d["pattern"]["stitches"][0][1].update(edge=7), "has no edge 7"),
+    "edge stitched twice": (lambda d: d["pattern"]["stitches"][1][0].update(edge=1), "already stitched"),
+    "stitch joins an edge to itself": (lambda d: d["pattern"]["stitches"][0][1].update(panel="skirt_front", edge=1), "two different edges"),
+    "bow-tie outline": (lambda d: _front(d).update(vertices=[_front(d)["vertices"][i] for i in (0, 2, 1, 3)]), "intersects itself"),
+    "zero area": (lambda d: _front(d).update(vertices=[[0, 0], [10, 0], [20, 0], [30, 0]]) or _front(d)["edges"][2].pop("curvature"), "degenerate"),
+    "radius below half the chord": (lambda d: d["pattern"]["panels"]["skirt_back"]["edges"][2]["curvature"].update(params=[3.0, 0, 1]), "shorter than half"),
+    "negative radius": (lambda d: d["pattern"]["panels"]["skirt_back"]["edges"][2]["curvature"].update(params=[-3.0, 0, 1]), "positive"),
+    "zero-length edge": (lambda d: _front(d)["vertices"].__setitem__(1, list(_front(d)["vertices"][0])), "zero-length"),
+    "non-finite curvature": (lambda d: _front(d)["edges"][2]["curvature"].update(params=[[math.nan, 0.1]]), "finite"),
+    "unknown curvature type": (lambda d: _front(d)["edges"][2]["curvature"].update(type="spline"), "curvature"),
+    "panel order names no panel": (lambda d: d["pattern"]["panel_order"].append("hood"), "names no panel"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CORRUPTIONS))
+def test_corrupted_pattern_is_caught_with_where_and_what(skirt_document, name):
+    corrupt, expected = CORRUPTIONS[name]
+    corrupt(skirt_document)
+    _, problems = validate_document(skirt_document)
+    assert problems, name
+    assert any(expected in p.what or expected in p.where for p in problems), problems
+    assert all(p.where for p in problems)
+
+
+@needs_shared_data
+def test_corrupted_real_samples_are_caught(shared_specs):
+    for path, spec in shared_specs[:50]:
+        document = spec.model_dump(mode="json", exclude_none=True)
+        panel = next(iter(document["pattern"]["panels"].values()))
+        panel["edges"][0]["endpoints"] = [panel["edges"][0]["endpoints"][0], len(panel["vertices"]) + 3]
+        _, problems = validate_document(document)
+        assert problems, path
+
+
+def test_a_tiny_dart_fold_like_garmentcodes_own_is_tolerated(skirt_document):
+    # A V notch cut into the top edge whose tip pokes 0.1 cm past the bottom edge: 0.002 cm^2 folded over.
+    _front(skirt_document).update(
+        vertices=[[0, 0], [20, 0], [20, 20], [14, 20], [10, -0.1], [6, 20], [0, 20]],
+        edges=[{"endpoints": [k, (k + 1) % 7]} for k in range(7)],
+    )
+    skirt_document["pattern"]["stitches"] = []
+    assert validate_document(skirt_document)[1] == []
+    _front(skirt_document)["vertices"][4] = [10, -3.0]  # 3 cm past: 1.6 cm^2 folded, a real crossing
+    assert any("intersects itself" in p.what for p in validate_document(skirt_document)[1])
