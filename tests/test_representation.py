@@ -113,3 +113,9 @@ def test_standardization_round_trips_on_active_entries(shared_specs):
     standardized = np.concatenate([standardize(f, stats) for f in tensors])
     real = standardized[standardized[:, rep.EDGE_MASK] > 0]
     assert abs(real[:, 0].mean()) < 1e-6 and real[:, 0].std() == pytest.approx(1.0, abs=1e-6)
+
+
+def test_approximate_stitch_tags_still_pair_closest_first():
+    tags = np.array([[0.0, 0, 0], [0.4, 0, 0], [10.0, 0, 0], [10.3, 0, 0], [0.5, 0.2, 0], [20.0, 0, 0]])
+    pairs = rep.pair_stitched_edges(tags)
+    assert (2, 3) in pairs and len(pairs) == 3 and len({i for p in pairs for i in p}) == 6

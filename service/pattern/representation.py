@@ -160,17 +160,22 @@ def encode_pattern(spec: Specification, max_edges: int | None = MAX_EDGES) -> Pa
         origin = starts[0]
         rows = features[slot, :num_edges]  # (N, 29) view
         rows[:, EDGE_VECTOR] = ends - starts
+        curvature_rows, type_rows, attachment_rows = [], [], []
         for k, edge in enumerate(panel.edges):
             curve_type, curvature = _curvature_row(edge)
-            rows[k, 2:11] = curvature
-            rows[k, EDGE_TYPE] = EDGE_TYPE_CODES[curve_type]
-            if edge.label is not None:
-                try:
-                    rows[k, ATTACHMENT] = _ATTACHMENT_PM[edge.label]
-                except KeyError:
-                    raise RepresentationError(
-                        f"panel {name!r} edge {k}: label {edge.label!r} is not one of {sorted(ATTACHMENT_CODES)}"
-                    ) from None
+            curvature_rows.append(curvature)
+            type_rows.append(EDGE_TYPE_CODES[curve_type])
+            if edge.label is None:
+                attachment_rows.append((-1.0, -1.0, -1.0))
+            elif edge.label in _ATTACHMENT_PM:
+                attachment_rows.append(_ATTACHMENT_PM[edge.label])
+            else:
+                raise RepresentationError(
+                    f"panel {name!r} edge {k}: label {edge.label!r} is not one of {sorted(ATTACHMENT_CODES)}"
+                )
+        rows[:, 2:11] = curvature_rows
+        rows[:, EDGE_TYPE] = type_rows
+        rows[:, ATTACHMENT] = attachment_rows
         rows[:, ROTATION] = matrix_to_quaternion(rotation)
         rows[:, TRANSLATION] = np.asarray(panel.translation) + rotation[:, :2] @ origin
         rows[:, EDGE_MASK] = 1.0
@@ -197,37 +202,42 @@ def encode_pattern(spec: Specification, max_edges: int | None = MAX_EDGES) -> Pa
     return PatternTensor(features.reshape(NUM_SLOTS * max_edges, NUM_FEATURES), origins)
 
 
-def _edge_dict(row: np.ndarray, start_index: int, end_index: int) -> dict:
+def _edge_dict(row: list[float], start_index: int, end_index: int) -> dict:
+    """The JSON edge of one feature row (a plain list: this runs once per edge)."""
     edge: dict = {"endpoints": [start_index, end_index]}
     curve_type = _TYPE_OF_CODE[(row[21] > 0, row[22] > 0)]
     if curve_type == curves.QUADRATIC:
-        edge["curvature"] = {"type": "quadratic", "params": [[float(row[2]), float(row[3])]]}
+        edge["curvature"] = {"type": "quadratic", "params": [[row[2], row[3]]]}
     elif curve_type == curves.CUBIC:
-        edge["curvature"] = {"type": "cubic", "params": [[float(row[4]), float(row[5])], [float(row[6]), float(row[7])]]}
+        edge["curvature"] = {"type": "cubic", "params": [[row[4], row[5]], [row[6], row[7]]]}
     elif curve_type == curves.CIRCLE:
-        edge["curvature"] = {"type": "circle", "params": [float(row[8]), int(row[9] > 0), int(row[10] > 0)]}
-    label = _LABEL_OF_CODE.get(tuple(int(b > 0) for b in row[ATTACHMENT]))
+        edge["curvature"] = {"type": "circle", "params": [row[8], int(row[9] > 0), int(row[10] > 0)]}
+    label = _LABEL_OF_CODE.get((int(row[24] > 0), int(row[25] > 0), int(row[26] > 0)))
     if label is not None:
         edge["label"] = label
     return edge
 
 
 def pair_stitched_edges(tags: np.ndarray) -> list[tuple[int, int]]:
-    """Pair stitched edges (m, 3) by their tags: repeatedly join the two closest unpaired edges."""
+    """Pair stitched edges (m, 3) by their tags: mutual nearest neighbours first, then the closest remaining pairs."""
     m = len(tags)
     if m < 2:
         return []
     distance = np.linalg.norm(tags[:, None, :] - tags[None, :, :], axis=-1)  # (m, m)
-    rows, cols = np.triu_indices(m, k=1)
-    order = np.argsort(distance[rows, cols], kind="stable")
-    paired = np.zeros(m, dtype=bool)
-    pairs = []
-    for i, j in zip(rows[order], cols[order]):
-        if not paired[i] and not paired[j]:
-            paired[i] = paired[j] = True
-            pairs.append((int(i), int(j)))
-            if paired.sum() >= m - 1:
-                break
+    np.fill_diagonal(distance, np.inf)
+    nearest = distance.argmin(axis=1)  # (m,)
+    mutual = nearest[nearest] == np.arange(m)
+    pairs = [(int(i), int(nearest[i])) for i in np.nonzero(mutual)[0] if i < nearest[i]]
+    rest = np.nonzero(~mutual)[0]
+    if len(rest) >= 2:  # only approximate tags (a model's output) get here
+        sub = distance[np.ix_(rest, rest)]
+        rows, cols = np.triu_indices(len(rest), k=1)
+        order = np.argsort(sub[rows, cols], kind="stable")
+        paired = np.zeros(len(rest), dtype=bool)
+        for a, b in zip(rows[order], cols[order]):
+            if not paired[a] and not paired[b]:
+                paired[a] = paired[b] = True
+                pairs.append((int(rest[a]), int(rest[b])))
     return sorted(pairs)
 
 
@@ -271,7 +281,7 @@ def decode_pattern(tensor: PatternTensor | np.ndarray) -> Specification:
             "translation": translation.tolist(),
             "rotation": matrix_to_euler(rotation).tolist(),
             "vertices": vertices.tolist(),
-            "edges": [_edge_dict(rows[k], k, (k + 1) % n) for k in range(n)],
+            "edges": [_edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())],
             "label": panel_slots.panel_label(names[slot]),
         }
 
