@@ -16,9 +16,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from service.cli import specification_files  # noqa: E402
 from service.pattern.representation import decode_pattern, encode_pattern  # noqa: E402
-from service.pattern.spec import load_specification  # noqa: E402
+from service.pattern.spec import load_specification, specification_files  # noqa: E402
 
 DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "garmentcodedata"
 

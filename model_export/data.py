@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from service.pattern.representation import MAX_EDGES, RepresentationError, encode_pattern
-from service.pattern.spec import Specification, SpecificationError, load_specification
+from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS, RepresentationError, encode_pattern
+from service.pattern.spec import Specification, SpecificationError, load_specification, pattern_id, specification_files
 
 
 @dataclass(frozen=True)
@@ -41,8 +41,8 @@ class Sample:
 def find_samples(root: str | Path) -> list[Sample]:
     """Every sample under a GarmentCodeData-layout folder, sorted by id."""
     samples = []
-    for spec in sorted(Path(root).rglob("*_specification.json")):
-        sample_id = spec.name[: -len("_specification.json")]
+    for spec in specification_files(root):
+        sample_id = pattern_id(spec)
         design = spec.with_name(f"{sample_id}_design_params.yaml")
         body = spec.with_name(f"{sample_id}_body_measurements.yaml")
         samples.append(Sample(sample_id, spec, design if design.exists() else None, body if body.exists() else None))
@@ -76,5 +76,5 @@ def encode_samples(samples: list[Sample], max_edges: int = MAX_EDGES) -> tuple[n
             kept.append(sample.sample_id)
         except (SpecificationError, RepresentationError):
             skipped.append(sample.sample_id)
-    shape = (0, 39 * max_edges, 29)
+    shape = (0, NUM_SLOTS * max_edges, NUM_FEATURES)
     return (np.stack(features) if features else np.zeros(shape, dtype=np.float32)), kept, skipped

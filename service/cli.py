@@ -17,21 +17,8 @@ import numpy as np
 from .pattern.compare import compare_patterns
 from .pattern.render import VIEWS, render_png, render_svg
 from .pattern.representation import RepresentationError, decode_pattern, encode_pattern
-from .pattern.spec import SpecificationError, dump_specification, load_specification
+from .pattern.spec import SpecificationError, dump_specification, load_specification, pattern_id, specification_files
 from .pattern.validation import validate_specification
-
-
-def specification_files(root: Path) -> list[Path]:
-    """Every `*_specification.json` under a folder (or the file itself), sorted."""
-    if root.is_file():
-        return [root]
-    return sorted(root.rglob("*_specification.json"))
-
-
-def pattern_id(path: Path) -> str:
-    """`<id>` of `<id>_specification.json` (the folder name for a bare `specification.json`)."""
-    stem = path.name[: -len("_specification.json")] if path.name.endswith("_specification.json") else path.stem
-    return stem or path.parent.name
 
 
 def cmd_validate(args) -> int:

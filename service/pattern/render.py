@@ -15,7 +15,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 from PIL import Image, ImageDraw
 
-from . import curves
+from .geometry import edge_polylines
 from .placement import euler_to_matrix, panel_to_world
 from .spec import Specification
 
@@ -32,16 +32,6 @@ class Drawing:
     stitch_marks: list[tuple[int, np.ndarray]]  # (stitch number, polyline (k, 2)) for the flat view
     labels: list[tuple[str, np.ndarray]]  # (text, position (2,))
     frame: tuple[float, float, float, float]
-
-
-def _panel_edge_points(panel, samples: int = 16) -> list[np.ndarray]:
-    vertices = np.asarray(panel.vertices, dtype=np.float64)
-    edges = []
-    for edge in panel.edges:
-        c = edge.curvature
-        edges.append(curves.sample_edge(vertices[edge.endpoints[0]], vertices[edge.endpoints[1]],
-                                        c.type if c else curves.STRAIGHT, c.params if c else None, samples))
-    return edges
 
 
 def flat_layout(spec: Specification, gap_cm: float = 6.0) -> dict[str, np.ndarray]:
@@ -73,7 +63,7 @@ def pattern_drawing(spec: Specification, view: str = "flat") -> Drawing:
         offsets = flat_layout(spec)
         edge_points = {}
         for name, panel in panels.items():
-            pieces = [p + offsets[name] for p in _panel_edge_points(panel)]
+            pieces = [p + offsets[name] for p in edge_polylines(panel, 16)]
             edge_points[name] = pieces
             outline = np.concatenate([p[:-1] for p in pieces])
             outlines.append((name, outline))
@@ -89,7 +79,7 @@ def pattern_drawing(spec: Specification, view: str = "flat") -> Drawing:
     placed = []
     for name, panel in panels.items():
         rotation = euler_to_matrix(panel.rotation)
-        outline_2d = np.concatenate([p[:-1] for p in _panel_edge_points(panel)])
+        outline_2d = np.concatenate([p[:-1] for p in edge_polylines(panel, 16)])
         world = panel_to_world(outline_2d, rotation, panel.translation)  # (M, 3)
         placed.append((float(world[:, 2].mean()), name, world))
     # Painter's order: the panels nearest to the viewer are drawn last.

@@ -148,3 +148,18 @@ def specification_to_dict(spec: Specification) -> dict[str, Any]:
 def dump_specification(spec: Specification, path: str | Path) -> None:
     """Write a specification as indented JSON, as GarmentCode does."""
     Path(path).write_text(json.dumps(specification_to_dict(spec), indent=2) + "\n", encoding="utf-8")
+
+
+def specification_files(root: str | Path) -> list[Path]:
+    """Every `*_specification.json` under a folder (or the file itself), sorted by path."""
+    root = Path(root)
+    if root.is_file():
+        return [root]
+    return sorted(root.rglob("*_specification.json"))
+
+
+def pattern_id(path: str | Path) -> str:
+    """`<id>` of `<id>_specification.json` (the folder name for a bare `specification.json`)."""
+    path = Path(path)
+    stem = path.name[: -len("_specification.json")] if path.name.endswith("_specification.json") else path.stem
+    return stem or path.parent.name

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from . import curves
+from .geometry import outline, polygon_area
 from .spec import Panel, Specification, SpecificationError, parse_specification
 
 MIN_EDGE_LENGTH_CM = 1e-4
@@ -21,7 +21,6 @@ MIN_AREA_CM2 = 0.5
 # GarmentCode itself emits a few outlines whose darts poke a few mm past a curve (0.13 cm^2 at most in the
 # shared data); a fold that small sews and simulates, so a crossing is a problem only past this much overlap.
 MAX_FOLD_AREA_CM2 = 0.5
-CURVE_SAMPLES = 12  # points per curved edge for the self-intersection test
 
 
 @dataclass(frozen=True)
@@ -37,24 +36,6 @@ class Problem:
 
 def _finite(values) -> bool:
     return all(math.isfinite(v) for v in np.asarray(values, dtype=np.float64).ravel())
-
-
-def outline(panel: Panel, samples: int = CURVE_SAMPLES) -> np.ndarray:
-    """The panel's closed outline (M, 2), curves sampled, without repeating the first point."""
-    vertices = np.asarray(panel.vertices, dtype=np.float64)
-    pieces = []
-    for edge in panel.edges:
-        start, end = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
-        c = edge.curvature
-        points = curves.sample_edge(start, end, c.type if c else curves.STRAIGHT, c.params if c else None, samples)
-        pieces.append(points[:-1])
-    return np.concatenate(pieces) if pieces else np.zeros((0, 2))
-
-
-def polygon_area(points: np.ndarray) -> float:
-    """Signed area (cm^2) of a closed polygon (M, 2); positive when counterclockwise."""
-    x, y = points[:, 0], points[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
 def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
