@@ -57,8 +57,12 @@ class FeatureStatistics:
         return cls.from_json(json.loads(Path(path).read_text(encoding="utf-8")))
 
 
-def compute_statistics(edge_features: list[np.ndarray] | np.ndarray, min_std: float = 1e-6) -> FeatureStatistics:
-    """Statistics over a set of patterns (each (rows, 29)), counting only active entries."""
+def compute_statistics(edge_features: list[np.ndarray] | np.ndarray, min_std: float = 0.05) -> FeatureStatistics:
+    """Statistics over a set of patterns (each (rows, 29)), counting only active entries.
+
+    The floor `min_std` keeps a column that is (almost) constant in training, such as a quaternion
+    component of panels that are never turned, from blowing up on a pattern where it varies.
+    """
     stacked = np.concatenate([np.asarray(f).reshape(-1, rep.NUM_FEATURES) for f in edge_features])  # (R, 29)
     active = active_columns(stacked)
     counts = np.maximum(active.sum(axis=0), 1)

@@ -1,0 +1,1 @@
+"""The pattern auto-encoder: edge tokens -> bounded FSQ latent -> edge tokens."""

@@ -1,0 +1,221 @@
+"""Training of the pattern auto-encoder: a plain loop that reads top to bottom (nanoGPT style).
+
+    sewingldm train ae --config model_export/configs/ae.yaml
+
+The config file names a handful of values (below); `out_dir` gets `ckpt.pt` (model, optimizer, step,
+config, history, statistics), which a rerun resumes from. Training stops at `max_steps` or after
+`max_minutes`, whichever comes first, and ends with a summary line.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+import yaml
+from tqdm import tqdm
+
+from model_export.ae.losses import autoencoder_losses
+from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder
+from model_export.data import encode_samples, find_samples, ids_hash, split_samples
+from service.pattern import representation as rep
+from service.pattern.standardization import FeatureStatistics, compute_statistics, standardize
+
+
+@dataclass
+class TrainConfig:
+    data_dirs: list[str] = field(default_factory=lambda: ["../shared/data/garmentcodedata"])
+    out_dir: str = "runs/ae"
+    model: str = "AE-S"
+    model_overrides: dict = field(default_factory=dict)
+    validation_fraction: float = 0.1
+    batch_size: int = 64
+    learning_rate: float = 1e-3
+    min_learning_rate: float = 2e-5
+    weight_decay: float = 0.01
+    warmup_steps: int = 200
+    max_steps: int = 6000
+    max_minutes: float = 110.0
+    eval_interval: int = 250
+    loss_weights: tuple = (5.0, 1.0, 1.0, 1.0)
+    threads: int = 2
+    seed: int = 0
+    limit_samples: int = 0  # > 0: use only the first N samples (tests)
+    plot_path: str = "docs/ae_training.png"
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "TrainConfig":
+        values = yaml.safe_load(Path(path).read_text()) or {}
+        unknown = set(values) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"unknown config keys: {sorted(unknown)}")
+        return cls(**values)
+
+    def model_config(self) -> AutoEncoderConfig:
+        cfg = CONFIGS[self.model]()
+        for key, value in self.model_overrides.items():
+            setattr(cfg, key, value)
+        return cfg
+
+
+def stitch_pair_rows(edge_features: np.ndarray) -> np.ndarray:
+    """(R, 29) raw features -> (P, 2) row indices of the stitched edge pairs."""
+    rows = np.nonzero((edge_features[:, rep.EDGE_MASK] > 0) & (edge_features[:, rep.STITCH_MASK] > 0))[0]
+    pairs = rep.pair_stitched_edges(edge_features[rows, rep.STITCH_TAG])
+    return np.array([(rows[i], rows[j]) for i, j in pairs], dtype=np.int64).reshape(-1, 2)
+
+
+@dataclass
+class PreparedSplit:
+    """A split as model inputs: standardized features (N, R, 29) float32 and stitch pairs (N, P, 2), -1 padded."""
+
+    ids: list[str]
+    features: torch.Tensor
+    pairs: torch.Tensor
+
+
+def prepare_split(raw: np.ndarray, ids: list[str], stats: FeatureStatistics) -> PreparedSplit:
+    pair_lists = [stitch_pair_rows(f.astype(np.float64)) for f in raw]
+    max_pairs = max((len(p) for p in pair_lists), default=1)
+    pairs = np.full((len(raw), max(max_pairs, 1), 2), -1, dtype=np.int64)
+    for k, p in enumerate(pair_lists):
+        pairs[k, : len(p)] = p
+    features = standardize(raw.astype(np.float64), stats).astype(np.float32)
+    return PreparedSplit(ids, torch.from_numpy(features), torch.from_numpy(pairs))
+
+
+def learning_rate(cfg: TrainConfig, step: int) -> float:
+    """Linear warmup, then cosine decay to `min_learning_rate` at `max_steps`."""
+    if step < cfg.warmup_steps:
+        return cfg.learning_rate * (step + 1) / cfg.warmup_steps
+    progress = min(1.0, (step - cfg.warmup_steps) / max(1, cfg.max_steps - cfg.warmup_steps))
+    return cfg.min_learning_rate + 0.5 * (1 + math.cos(math.pi * progress)) * (cfg.learning_rate - cfg.min_learning_rate)
+
+
+@torch.no_grad()
+def evaluate_split(model, split: PreparedSplit, vector_std, cfg: TrainConfig) -> dict[str, float]:
+    """Mean losses over a split, plus the mean edge-vector error in cm on real edges."""
+    model.eval()
+    totals: dict[str, float] = {}
+    vector_err, n_edges = 0.0, 0
+    for start in range(0, len(split.ids), cfg.batch_size):
+        x = split.features[start : start + cfg.batch_size]
+        pred, _ = model(x)
+        losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], vector_std, cfg.loss_weights)
+        for key, value in losses.items():
+            totals[key] = totals.get(key, 0.0) + float(value) * len(x)
+        real = x[..., rep.EDGE_MASK] > 0
+        err = ((pred[..., 0:2] - x[..., 0:2]) * vector_std).norm(dim=-1)
+        vector_err += float(err[real].sum())
+        n_edges += int(real.sum())
+    model.train()
+    out = {key: value / len(split.ids) for key, value in totals.items()}
+    out["edge_vector_cm"] = vector_err / max(n_edges, 1)
+    return out
+
+
+def plot_history(history: list[dict], path: str | Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    train = [h for h in history if h["split"] == "train"]
+    val = [h for h in history if h["split"] == "val"]
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for key in ("loss", "rec", "panel", "stitch", "bce"):
+        axes[0].plot([h["step"] for h in train], [h[key] for h in train], label=f"train {key}")
+    axes[0].set_yscale("log"); axes[0].set_xlabel("step"); axes[0].legend(fontsize=7); axes[0].set_title("training losses")
+    for key in ("loss", "rec", "bce"):
+        axes[1].plot([h["step"] for h in val], [h[key] for h in val], marker="o", label=f"val {key}")
+    axes[1].set_yscale("log"); axes[1].set_xlabel("step"); axes[1].legend(fontsize=7); axes[1].set_title("validation losses")
+    axes[2].plot([h["step"] for h in val], [h["edge_vector_cm"] for h in val], marker="o")
+    axes[2].set_yscale("log"); axes[2].set_xlabel("step"); axes[2].set_title("validation edge-vector error (cm)")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def train(cfg: TrainConfig) -> dict:
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(cfg.threads)
+    out_dir = Path(cfg.out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ckpt_path = out_dir / "ckpt.pt"
+
+    samples = [s for d in cfg.data_dirs for s in find_samples(d)]
+    if cfg.limit_samples:
+        samples = samples[: cfg.limit_samples]
+    train_samples, val_samples = split_samples(samples, cfg.validation_fraction)
+    if not val_samples:  # tiny runs: validate on the training samples rather than on nothing
+        val_samples = train_samples[:1]
+    raw_train, train_ids, skipped = encode_samples(train_samples)
+    raw_val, val_ids, skipped_val = encode_samples(val_samples)
+
+    resume = torch.load(ckpt_path, weights_only=False) if ckpt_path.exists() else None
+    stats = FeatureStatistics.from_json(resume["stats"]) if resume else compute_statistics(list(raw_train))
+    train_split = prepare_split(raw_train, train_ids, stats)
+    val_split = prepare_split(raw_val, val_ids, stats)
+    vector_std = torch.tensor(stats.std[0:2], dtype=torch.float32)
+
+    model_cfg = AutoEncoderConfig(**resume["model_config"]) if resume else cfg.model_config()
+    model = PatternAutoEncoder(model_cfg)
+    optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    step, history, elapsed_before = 0, [], 0.0
+    if resume:
+        model.load_state_dict(resume["model"])
+        optimizer.load_state_dict(resume["optimizer"])
+        step, history, elapsed_before = resume["step"], resume["history"], resume.get("elapsed_s", 0.0)
+
+    def save():
+        torch.save({
+            "model": model.state_dict(), "optimizer": optimizer.state_dict(), "step": step,
+            "config": asdict(cfg), "model_config": model_cfg.to_dict(), "history": history,
+            "stats": stats.to_json(), "train_ids_sha256": ids_hash(train_samples), "train_ids": train_ids,
+            "val_ids": val_ids, "elapsed_s": elapsed_before + (time.time() - started),
+        }, ckpt_path)
+
+    started = time.time()
+    generator = torch.Generator().manual_seed(cfg.seed + step)
+    progress = tqdm(total=cfg.max_steps, initial=step, desc="train ae", unit="step")
+    running: dict[str, float] = {}
+    model.train()
+    while step < cfg.max_steps and (elapsed_before + time.time() - started) / 60 < cfg.max_minutes:
+        index = torch.randint(len(train_ids), (cfg.batch_size,), generator=generator)
+        x, pairs = train_split.features[index], train_split.pairs[index]
+        for group in optimizer.param_groups:
+            group["lr"] = learning_rate(cfg, step)
+        pred, _ = model(x)
+        losses = autoencoder_losses(pred, x, pairs, vector_std, cfg.loss_weights)
+        optimizer.zero_grad(set_to_none=True)
+        losses["loss"].backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+        optimizer.step()
+        step += 1
+        for key, value in losses.items():
+            running[key] = running.get(key, 0.0) + float(value.detach())
+        progress.update(1)
+        if step % cfg.eval_interval == 0 or step == cfg.max_steps:
+            count = cfg.eval_interval if step % cfg.eval_interval == 0 else step % cfg.eval_interval
+            history.append({"split": "train", "step": step, **{k: v / count for k, v in running.items()}})
+            running = {}
+            val = evaluate_split(model, val_split, vector_std, cfg)
+            history.append({"split": "val", "step": step, **val})
+            progress.set_postfix(val_loss=f"{val['loss']:.4f}", edge_cm=f"{val['edge_vector_cm']:.3f}")
+            save()
+            plot_history(history, cfg.plot_path)
+    progress.close()
+    val = evaluate_split(model, val_split, vector_std, cfg)
+    history.append({"split": "val", "step": step, **val})
+    save()
+    plot_history(history, cfg.plot_path)
+    summary = {"steps": step, "train_patterns": len(train_ids), "val_patterns": len(val_ids),
+               "skipped": len(skipped) + len(skipped_val), "minutes": (elapsed_before + time.time() - started) / 60, **val}
+    print("summary: " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items()))
+    return summary
