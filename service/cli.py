@@ -86,6 +86,36 @@ def cmd_roundtrip(args) -> int:
     return 0 if exact == len(files) else 1
 
 
+def cmd_reconstruct(args) -> int:
+    from .inference.autoencoder import PatternAutoEncoderRuntime
+    from .inference.models import ModelUnavailable
+
+    try:
+        runtime = PatternAutoEncoderRuntime(args.model_dir) if args.model_dir else PatternAutoEncoderRuntime()
+    except ModelUnavailable as error:
+        print(f"cannot load the auto-encoder: {error}", file=sys.stderr)
+        return 2
+    files = specification_files(Path(args.dir))
+    out_dir = Path(args.out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = invalid = failed = 0
+    for path in files:
+        try:
+            decoded = runtime.reconstruct(load_specification(path))
+        except (SpecificationError, RepresentationError) as error:
+            failed += 1
+            print(f"{path}: cannot encode: {error}", file=sys.stderr)
+            continue
+        if not decoded.valid:
+            invalid += 1
+            print(f"{path}: the reconstruction is not a valid pattern: " + "; ".join(map(str, decoded.problems)), file=sys.stderr)
+            continue
+        dump_specification(decoded.specification, out_dir / f"{pattern_id(path)}_specification.json")
+        written += 1
+    print(f"reconstruct: {len(files)} patterns, {written} written, {invalid} invalid reconstructions, {failed} failed to encode")
+    return 0 if written == len(files) else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sewingldm", description="SewingLDM sewing-pattern tools")
     commands = parser.add_subparsers(dest="command", required=True)
@@ -106,6 +136,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir")
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_roundtrip)
+
+    p = commands.add_parser("reconstruct", help="encode and decode every *_specification.json under DIR with the auto-encoder (onnxruntime)")
+    p.add_argument("dir")
+    p.add_argument("--out", required=True)
+    p.add_argument("--model-dir", default=None, help="a folder with manifest.json (default: the installed models)")
+    p.set_defaults(run=cmd_reconstruct)
 
     for entry in entry_points(group="sewingldm.commands"):
         entry.load()(commands)  # each plugin adds its own subcommands

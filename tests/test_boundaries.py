@@ -7,7 +7,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_the_runtime_never_imports_torch_or_model_export():
     code = (
-        "import sys, service.app, service.cli, service.pattern.render, service.pattern.standardization;"
+        "import sys, service.app, service.cli, service.pattern.render, service.pattern.standardization, service.inference.autoencoder, service.pattern.postprocess, service.pattern.metrics;"
         "bad = [m for m in sys.modules if m.split('.')[0] in ('torch', 'model_export')];"
         "print(bad); sys.exit(1 if bad else 0)"
     )

@@ -1,0 +1,118 @@
+"""Export of a trained auto-encoder checkpoint to ONNX under service/models/, with its manifest entry."""
+
+from __future__ import annotations
+
+import datetime
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from model_export.ae.model import AutoEncoderConfig, PatternAutoEncoder
+from service.inference.autoencoder import AUTOENCODER
+from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
+from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
+from service.pattern.standardization import FeatureStatistics
+
+ENCODER_FILE, DECODER_FILE, STATS_FILE = "ae_encoder.onnx", "ae_decoder.onnx", "ae_statistics.json"
+
+
+class BoundedEncoder(torch.nn.Module):
+    """The encoder with the FSQ bound: tanh(z), rounded by the runtime."""
+
+    def __init__(self, model: PatternAutoEncoder):
+        super().__init__()
+        self.encoder = model.encoder
+
+    def forward(self, edge_features: torch.Tensor) -> torch.Tensor:
+        return torch.tanh(self.encoder(edge_features))  # (B, T, d)
+
+
+def load_checkpoint(path: str | Path) -> tuple[PatternAutoEncoder, dict]:
+    ckpt = torch.load(path, map_location="cpu", weights_only=False)
+    model = PatternAutoEncoder(AutoEncoderConfig(**ckpt["model_config"]))
+    model.load_state_dict(ckpt["model"])
+    return model.eval(), ckpt
+
+
+def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, Path]:
+    """Write encoder and decoder ONNX files (dynamic batch) and return their paths."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cfg = model.cfg
+    features = torch.zeros(2, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)
+    latent = torch.zeros(2, cfg.latent_tokens, cfg.latent_dim)
+    encoder_path, decoder_path = out_dir / ENCODER_FILE, out_dir / DECODER_FILE
+    # The fused attention kernel of nn.MultiheadAttention has no ONNX symbolic; the plain path exports.
+    torch.backends.mha.set_fastpath_enabled(False)
+    with torch.no_grad():
+        torch.onnx.export(BoundedEncoder(model), (features,), str(encoder_path), input_names=["edge_features"],
+                          output_names=["bounded"], dynamic_axes={"edge_features": {0: "batch"}, "bounded": {0: "batch"}},
+                          opset_version=17, dynamo=False)
+        torch.onnx.export(model.decoder, (latent,), str(decoder_path), input_names=["latent"],
+                          output_names=["edge_outputs"], dynamic_axes={"latent": {0: "batch"}, "edge_outputs": {0: "batch"}},
+                          opset_version=17, dynamo=False)
+    return encoder_path, decoder_path
+
+
+def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0",
+                       metrics: dict | None = None) -> dict:
+    """Export a checkpoint into `model_dir` and record it in the manifest; returns the manifest entry."""
+    model, ckpt = load_checkpoint(ckpt_path)
+    encoder_path, decoder_path = export_onnx(model, model_dir)
+    stats = FeatureStatistics.from_json(ckpt["stats"])
+    stats.save(Path(model_dir) / STATS_FILE)
+    train_config = ckpt["config"]
+    entry = {
+        "name": AUTOENCODER,
+        "version": version,
+        "exported": datetime.date.today().isoformat(),
+        "files": {
+            role: {"path": Path(path).name, "sha256": sha256_of(path)}
+            for role, path in (("encoder", encoder_path), ("decoder", decoder_path), ("statistics", Path(model_dir) / STATS_FILE))
+        },
+        "latent_shape": [model.cfg.latent_tokens, model.cfg.latent_dim],
+        "levels": model.cfg.levels,
+        "max_edges": MAX_EDGES,
+        "model_config": model.cfg.to_dict(),
+        "training": {
+            "steps": ckpt["step"], "minutes": round(ckpt.get("elapsed_s", 0.0) / 60, 1),
+            "data_dirs": train_config["data_dirs"], "train_patterns": len(ckpt["train_ids"]),
+            "validation_patterns": len(ckpt["val_ids"]), "train_ids_sha256": ckpt["train_ids_sha256"],
+            "config": {k: v for k, v in train_config.items() if k not in ("data_dirs",)},
+        },
+        "metrics": metrics or {},
+    }
+    manifest = read_manifest(model_dir)
+    manifest.setdefault("models", {})[AUTOENCODER] = entry
+    write_manifest(manifest, model_dir)
+    return entry
+
+
+def parity(model: PatternAutoEncoder, encoder_path: str | Path, decoder_path: str | Path, features: np.ndarray) -> dict:
+    """Max |torch - onnx| of the bounded latent and the decoder output, and whether the codes agree."""
+    import onnxruntime as ort
+
+    x = torch.from_numpy(features.astype(np.float32))
+    with torch.no_grad():
+        bounded_torch = torch.tanh(model.encoder(x)).numpy()
+        codes = np.round(bounded_torch * model.cfg.levels) / model.cfg.levels
+        out_torch = model.decoder(torch.from_numpy(codes.astype(np.float32))).numpy()
+    encoder = ort.InferenceSession(str(encoder_path), providers=["CPUExecutionProvider"])
+    decoder = ort.InferenceSession(str(decoder_path), providers=["CPUExecutionProvider"])
+    bounded_onnx = encoder.run(None, {"edge_features": x.numpy()})[0]
+    codes_onnx = np.round(bounded_onnx * model.cfg.levels) / model.cfg.levels
+    out_onnx = decoder.run(None, {"latent": codes.astype(np.float32)})[0]
+    return {
+        "encoder_max_abs": float(np.abs(bounded_torch - bounded_onnx).max()),
+        "decoder_max_abs": float(np.abs(out_torch - out_onnx).max()),
+        "codes_identical": bool(np.array_equal(codes, codes_onnx)),
+    }
+
+
+def write_metrics(model_dir: str | Path, metrics: dict) -> None:
+    manifest = read_manifest(model_dir)
+    manifest["models"][AUTOENCODER]["metrics"] = metrics
+    write_manifest(manifest, model_dir)
+
+

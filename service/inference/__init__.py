@@ -1,0 +1,1 @@
+"""Inference on the committed ONNX models (onnxruntime + numpy)."""

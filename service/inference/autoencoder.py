@@ -1,0 +1,85 @@
+"""The pattern auto-encoder at run time: specification -> bounded latent codes -> specification.
+
+    encoder.onnx: edge_features (B, R, 29) standardized -> bounded (B, T, d) = tanh(z)
+    decoder.onnx: latent (B, T, d) in {-1, -1/n, ..., 1} -> edge_outputs (B, R, 29)
+                  (standardized continuous values; logits in the binary columns)
+Quantization round(n * bounded) / n happens here, in numpy, so that codes are exact.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..pattern import representation as rep
+from ..pattern.postprocess import DecodedPattern, decode_and_validate
+from ..pattern.spec import Specification
+from ..pattern.standardization import FeatureStatistics, destandardize, standardize
+from .models import MODEL_DIR, model_entry, session_options
+
+AUTOENCODER = "pattern-autoencoder"
+
+
+class LatentShapeError(ValueError):
+    """A latent whose shape or values the decoder cannot take."""
+
+
+class PatternAutoEncoderRuntime:
+    """onnxruntime sessions of the committed auto-encoder and the statistics it was trained with."""
+
+    def __init__(self, model_dir: str | Path = MODEL_DIR, threads: int | None = None):
+        import onnxruntime as ort
+
+        self.entry = model_entry(AUTOENCODER, model_dir)
+        files = self.entry["files"]
+        options = session_options(threads)
+        providers = ["CPUExecutionProvider"]
+        self.encoder = ort.InferenceSession(str(Path(model_dir) / files["encoder"]["path"]), options, providers=providers)
+        self.decoder = ort.InferenceSession(str(Path(model_dir) / files["decoder"]["path"]), options, providers=providers)
+        self.stats = FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
+        self.latent_shape = tuple(self.entry["latent_shape"])  # (T, d)
+        self.levels = int(self.entry["levels"])
+        self.max_edges = int(self.entry.get("max_edges", rep.MAX_EDGES))
+
+    @property
+    def name(self) -> str:
+        return AUTOENCODER
+
+    @property
+    def version(self) -> str:
+        return self.entry["version"]
+
+    def quantize(self, bounded: np.ndarray) -> np.ndarray:
+        return np.round(bounded * self.levels) / self.levels
+
+    def encode_features(self, edge_features: np.ndarray) -> np.ndarray:
+        """Raw features (B, R, 29) -> bounded latents (B, T, d) before rounding."""
+        x = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)
+        return self.encoder.run(None, {"edge_features": x})[0]
+
+    def encode_latent(self, spec: Specification) -> np.ndarray:
+        """A specification -> its latent codes (T, d), each value in {-1, ..., 1} in steps of 1/n."""
+        features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
+        return self.quantize(self.encode_features(features[None]))[0]
+
+    def check_latent(self, latent) -> np.ndarray:
+        array = np.asarray(latent, dtype=np.float64)
+        if array.shape != self.latent_shape:
+            raise LatentShapeError(f"latent must have shape {list(self.latent_shape)}, not {list(array.shape)}")
+        if not np.isfinite(array).all():
+            raise LatentShapeError("latent values must be finite numbers")
+        return array
+
+    def decode_outputs(self, latents: np.ndarray) -> np.ndarray:
+        """Latents (B, T, d), rounded to the code grid and clipped to [-1, 1] -> raw features (B, R, 29), flags as logits."""
+        codes = np.clip(self.quantize(np.asarray(latents, dtype=np.float64)), -1.0, 1.0).astype(np.float32)
+        out = self.decoder.run(None, {"latent": codes})[0].astype(np.float64)
+        return destandardize(out, self.stats)
+
+    def decode_latent(self, latent) -> DecodedPattern:
+        """Latent (T, d) -> a repaired, validated pattern (or the problems that remain)."""
+        return decode_and_validate(self.decode_outputs(self.check_latent(latent)[None])[0])
+
+    def reconstruct(self, spec: Specification) -> DecodedPattern:
+        return self.decode_latent(self.encode_latent(spec))

@@ -1,0 +1,100 @@
+"""The auto-encoder's training code on a tiny configuration: quantization, losses, training, resumption, export parity."""
+
+import numpy as np
+import pytest
+import torch
+import yaml
+
+from conftest import make_skirt_document
+from model_export.ae.export import export_onnx, parity
+from model_export.ae.losses import autoencoder_losses
+from model_export.ae.model import AE_Tiny, PatternAutoEncoder, fsq
+from model_export.ae.train import TrainConfig, stitch_pair_rows, train
+from service.pattern import representation as rep
+from service.pattern.spec import parse_specification
+from service.pattern.standardization import compute_statistics, standardize
+
+
+def test_fsq_values_lie_on_the_five_level_grid_with_a_straight_through_gradient():
+    z = torch.linspace(-4, 4, 101, requires_grad=True)
+    q = fsq(z, 2)
+    grid = torch.round(q.detach() * 2) / 2
+    assert set(torch.unique(grid).tolist()) == {-1.0, -0.5, 0.0, 0.5, 1.0}
+    assert (q.detach() - grid).abs().max() < 1e-6  # b + (q - b) is q up to float rounding
+    q.sum().backward()
+    np.testing.assert_allclose(z.grad.numpy(), (1 - torch.tanh(z) ** 2).detach().numpy(), rtol=1e-5, atol=1e-6)
+
+
+def _skirt_batch():
+    raw = rep.encode_pattern(parse_specification(make_skirt_document())).edge_features
+    stats = compute_statistics([raw])
+    x = torch.from_numpy(standardize(raw, stats).astype(np.float32))[None]
+    pairs = torch.from_numpy(stitch_pair_rows(raw))[None]
+    return x, pairs, torch.tensor(stats.std[0:2], dtype=torch.float32)
+
+
+def test_losses_vanish_on_the_ground_truth_except_the_flag_entropy():
+    x, pairs, vector_std = _skirt_batch()
+    logits = x.clone()
+    logits[..., rep.BINARY_COLUMNS] = x[..., rep.BINARY_COLUMNS] * 30.0  # confident, right flags
+    losses = autoencoder_losses(logits, x, pairs, vector_std)
+    assert losses["rec"] < 1e-9 and losses["panel"] < 1e-9 and losses["stitch"] < 1e-9 and losses["bce"] < 1e-6
+
+
+def test_an_open_loop_and_split_stitch_cost_something():
+    x, pairs, vector_std = _skirt_batch()
+    pred = x.clone()
+    pred[0, 24 * 37, 0] += 0.5  # one edge of skirt_front longer: its loop opens
+    row_a = int(pairs[0, 0, 0])
+    pred[0, row_a, 11:14] += 0.3  # one side of a stitch moves
+    losses = autoencoder_losses(pred, x, pairs, vector_std)
+    assert losses["panel"] > 0 and losses["stitch"] > 0
+
+
+def _tiny_config(tmp_path, data_dir, steps):
+    config = {"data_dirs": [str(data_dir)], "out_dir": str(tmp_path / "run"), "model": "AE-Tiny", "batch_size": 4,
+              "max_steps": steps, "eval_interval": 2, "warmup_steps": 1, "plot_path": str(tmp_path / "curves.png"),
+              "validation_fraction": 0.5}
+    path = tmp_path / "ae.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return TrainConfig.from_file(path)
+
+
+def _write_samples(root, count):
+    import json
+
+    for k in range(count):
+        folder = root / f"s{k:02d}"
+        folder.mkdir(parents=True)
+        document = make_skirt_document()
+        document["pattern"]["panels"]["skirt_front"]["translation"][1] += k  # distinct samples
+        (folder / f"s{k:02d}_specification.json").write_text(json.dumps(document))
+
+
+def test_training_runs_checkpoints_plots_and_resumes(tmp_path):
+    _write_samples(tmp_path / "data", 8)
+    summary = train(_tiny_config(tmp_path, tmp_path / "data", 4))
+    assert summary["steps"] == 4 and np.isfinite(summary["loss"])
+    ckpt = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)
+    assert {"model", "optimizer", "step", "config", "history", "stats"} <= set(ckpt)
+    assert (tmp_path / "curves.png").stat().st_size > 0
+    resumed = train(_tiny_config(tmp_path, tmp_path / "data", 6))
+    assert resumed["steps"] == 6
+    assert torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["step"] == 6
+
+
+def test_unknown_config_keys_are_rejected(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("batch_sise: 3\n")
+    with pytest.raises(ValueError, match="batch_sise"):
+        TrainConfig.from_file(path)
+
+
+def test_onnx_export_matches_torch_before_rounding_and_in_the_codes(tmp_path):
+    torch.manual_seed(0)
+    model = PatternAutoEncoder(AE_Tiny()).eval()
+    encoder_path, decoder_path = export_onnx(model, tmp_path)
+    x, _, _ = _skirt_batch()
+    features = np.concatenate([x.numpy(), np.random.default_rng(0).normal(size=x.shape).astype(np.float32)])
+    result = parity(model, encoder_path, decoder_path, features)
+    assert result["encoder_max_abs"] < 1e-4 and result["decoder_max_abs"] < 1e-4 and result["codes_identical"]
