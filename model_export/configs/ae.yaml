@@ -10,8 +10,8 @@ learning_rate: 0.001
 min_learning_rate: 0.00002
 weight_decay: 0.01
 warmup_steps: 200
-max_steps: 5000
-max_minutes: 85
+max_steps: 9000
+max_minutes: 90
 eval_interval: 250
 loss_weights: [5.0, 1.0, 1.0, 1.0]
 threads: 2

@@ -1,0 +1,64 @@
+"""The committed auto-encoder through onnxruntime: manifest, codes, decoding, reconstruction."""
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import GARMENTCODEDATA, needs_shared_data
+from service.cli import main
+from service.inference.autoencoder import LatentShapeError, PatternAutoEncoderRuntime
+from service.inference.models import MODEL_DIR, read_manifest, sha256_of
+from service.pattern.spec import load_specification
+from service.pattern.validation import validate_specification
+
+
+@pytest.fixture(scope="module")
+def runtime():
+    return PatternAutoEncoderRuntime()
+
+
+def test_the_manifest_names_files_that_match_their_sha256():
+    entry = read_manifest()["models"]["pattern-autoencoder"]
+    for item in entry["files"].values():
+        assert sha256_of(MODEL_DIR / item["path"]) == item["sha256"]
+        assert (MODEL_DIR / item["path"]).stat().st_size < 60e6
+    assert entry["latent_shape"] == [312, 6] and entry["levels"] == 2
+    assert {"panel_acc", "edge_acc", "panel_l2_cm", "stitch_acc", "failure_rate"} <= set(entry["metrics"])
+
+
+def test_codes_lie_on_the_grid_and_have_the_latent_shape(runtime, skirt_spec):
+    codes = runtime.encode_latent(skirt_spec)
+    assert codes.shape == runtime.latent_shape
+    assert set(np.unique(codes).tolist()) <= {-1.0, -0.5, 0.0, 0.5, 1.0}
+
+
+def test_decoding_is_deterministic_and_returns_a_pattern_or_its_problems(runtime, skirt_spec):
+    codes = runtime.encode_latent(skirt_spec)
+    first, second = runtime.decode_latent(codes), runtime.decode_latent(codes)
+    assert (first.specification is None) == (second.specification is None)
+    if first.specification is not None:
+        assert first.specification.model_dump() == second.specification.model_dump()
+    assert first.valid or first.problems
+
+
+@pytest.mark.parametrize("latent", [np.zeros((3, 6)), np.full((312, 6), np.nan)])
+def test_a_wrong_latent_is_refused(runtime, latent):
+    with pytest.raises(LatentShapeError):
+        runtime.decode_latent(latent)
+
+
+@needs_shared_data
+def test_reconstruct_writes_only_valid_patterns_and_counts_the_rest(tmp_path, capsys):
+    source = tmp_path / "in"
+    for folder in sorted(GARMENTCODEDATA.iterdir())[:12]:
+        (source / folder.name).mkdir(parents=True)
+        name = f"{folder.name}_specification.json"
+        (source / folder.name / name).write_bytes((folder / name).read_bytes())
+    code = main(["reconstruct", str(source), "--out", str(tmp_path / "out")])
+    summary = capsys.readouterr().out.strip().splitlines()[-1]
+    written = sorted((tmp_path / "out").glob("*_specification.json"))
+    assert f"12 patterns, {len(written)} written" in summary
+    assert code == (0 if len(written) == 12 else 1)
+    for path in written:
+        assert validate_specification(load_specification(path)) == []
