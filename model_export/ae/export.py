@@ -9,7 +9,7 @@ import numpy as np
 import torch
 
 from model_export.ae.model import AutoEncoderConfig, PatternAutoEncoder
-from service.inference.autoencoder import AUTOENCODER
+from service.inference.autoencoder import AUTOENCODER, quantize_latent
 from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
 from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics
@@ -96,12 +96,12 @@ def parity(model: PatternAutoEncoder, encoder_path: str | Path, decoder_path: st
     x = torch.from_numpy(features.astype(np.float32))
     with torch.no_grad():
         bounded_torch = torch.tanh(model.encoder(x)).numpy()
-        codes = np.round(bounded_torch * model.cfg.levels) / model.cfg.levels
+        codes = quantize_latent(bounded_torch, model.cfg.levels)
         out_torch = model.decoder(torch.from_numpy(codes.astype(np.float32))).numpy()
     encoder = ort.InferenceSession(str(encoder_path), providers=["CPUExecutionProvider"])
     decoder = ort.InferenceSession(str(decoder_path), providers=["CPUExecutionProvider"])
     bounded_onnx = encoder.run(None, {"edge_features": x.numpy()})[0]
-    codes_onnx = np.round(bounded_onnx * model.cfg.levels) / model.cfg.levels
+    codes_onnx = quantize_latent(bounded_onnx, model.cfg.levels)
     out_onnx = decoder.run(None, {"latent": codes.astype(np.float32)})[0]
     return {
         "encoder_max_abs": float(np.abs(bounded_torch - bounded_onnx).max()),

@@ -21,6 +21,11 @@ from .models import MODEL_DIR, model_entry, session_options
 AUTOENCODER = "pattern-autoencoder"
 
 
+def quantize_latent(bounded: np.ndarray, levels: int) -> np.ndarray:
+    """FSQ rounding of a bounded latent in [-1, 1]: round(n * bounded) / n."""
+    return np.round(bounded * levels) / levels
+
+
 class LatentShapeError(ValueError):
     """A latent whose shape or values the decoder cannot take."""
 
@@ -51,7 +56,7 @@ class PatternAutoEncoderRuntime:
         return self.entry["version"]
 
     def quantize(self, bounded: np.ndarray) -> np.ndarray:
-        return np.round(bounded * self.levels) / self.levels
+        return quantize_latent(bounded, self.levels)
 
     def encode_features(self, edge_features: np.ndarray) -> np.ndarray:
         """Raw features (B, R, 29) -> bounded latents (B, T, d) before rounding."""

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import curves
 from . import representation as rep
 from .spec import Specification
 from .validation import Problem, validate_specification
@@ -68,7 +69,7 @@ def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = 
         if np.linalg.norm(gap) > 0 and lengths.sum() > 0:
             # Spread the closing error over the edges in proportion to their length.
             rows[:, rep.EDGE_VECTOR] = vectors - gap[None, :] * (lengths / lengths.sum())[:, None]
-        circle = (rows[:, 21] > 0) & (rows[:, 22] > 0)
+        circle = rep.edge_type_masks(rows)[curves.CIRCLE]
         half_chord = np.linalg.norm(rows[:, rep.EDGE_VECTOR], axis=1) / 2
         too_short = circle & (rows[:, rep.CIRCLE_RADIUS] < half_chord * (1 + 1e-6))
         if too_short.any():
@@ -96,7 +97,6 @@ def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
     unpaired = [int(k) for k in stitched if not paired[k]]
     if unpaired:
         f[unpaired, rep.STITCH_MASK] = -1.0
-        f[unpaired, rep.STITCH_TAG] = 0.0
         repairs.append(f"freed {len(unpaired)} stitched edges without a partner")
     free = f[:, rep.STITCH_MASK] < 0
     f[free, rep.STITCH_TAG] = 0.0

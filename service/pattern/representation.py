@@ -82,6 +82,12 @@ _LABEL_OF_CODE = {code: label for label, code in ATTACHMENT_CODES.items()}
 _ATTACHMENT_PM = {label: tuple(2.0 * b - 1.0 for b in code) for label, code in ATTACHMENT_CODES.items()}
 
 
+def edge_type_masks(edge_features: np.ndarray) -> dict[str, np.ndarray]:
+    """(..., 29) features -> a bool (...) mask per curve type, read from the two edge-type flags by sign."""
+    a, b = edge_features[..., 21] > 0, edge_features[..., 22] > 0
+    return {curves.STRAIGHT: ~a & ~b, curves.QUADRATIC: ~a & b, curves.CUBIC: a & ~b, curves.CIRCLE: a & b}
+
+
 class RepresentationError(ValueError):
     """A pattern that the representation cannot hold (unknown names or labels, too many edges, broken loops)."""
 

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import curves
 from . import representation as rep
 
 
@@ -22,12 +23,12 @@ def active_columns(edge_features: np.ndarray) -> np.ndarray:
     """(..., 29) features -> (..., 29) bool: where each continuous column is in use (binary columns: False)."""
     f = edge_features
     exists = f[..., rep.EDGE_MASK] > 0
-    type_a, type_b = f[..., 21] > 0, f[..., 22] > 0
+    types = rep.edge_type_masks(f)
     active = np.zeros(f.shape, dtype=bool)
     active[..., 0:2] = exists[..., None]
-    active[..., 2:4] = (exists & ~type_a & type_b)[..., None]  # quadratic
-    active[..., 4:8] = (exists & type_a & ~type_b)[..., None]  # cubic
-    active[..., 8] = exists & type_a & type_b  # circle
+    active[..., 2:4] = (exists & types[curves.QUADRATIC])[..., None]
+    active[..., 4:8] = (exists & types[curves.CUBIC])[..., None]
+    active[..., 8] = exists & types[curves.CIRCLE]
     active[..., 11:14] = (exists & (f[..., rep.STITCH_MASK] > 0))[..., None]
     active[..., 14:21] = exists[..., None]
     return active
