@@ -1,4 +1,4 @@
-"""The `sewingldm` subcommands of model_export: train, export and evaluate (registered by entry point)."""
+"""The `sewingldm` subcommands of model_export: train, export, evaluate and dataset (registered by entry point)."""
 
 from __future__ import annotations
 
@@ -6,25 +6,86 @@ import json
 
 
 def cmd_train(args) -> int:
-    if args.model != "ae":
-        print(f"unknown model {args.model!r}")
-        return 2
-    from model_export.ae.train import TrainConfig, train
+    if args.model == "ae":
+        from model_export.ae.train import TrainConfig, train
+    else:
+        from model_export.diffusion.train import TrainConfig, train
 
     train(TrainConfig.from_file(args.config))
     return 0
 
 
+def cmd_dataset_build(args) -> int:
+    from model_export.dataset import build_dataset
+
+    index = build_dataset(args.src, args.out, seed=args.seed, limit=args.limit)
+    print(
+        f"dataset build: {len(index['ids'])} samples ({sum(index['validation'])} validation), {len(index['skipped'])} skipped, "
+        f"{index['seconds']:.1f} s = {index['samples_per_second']:.1f} samples/s on one core, into {args.out}"
+    )
+    return 0
+
+
+def cmd_evaluate_generate(args) -> int:
+    from model_export.data import find_samples, split_samples
+    from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics
+    from service.inference.pipeline import PatternGenerator
+
+    conditions = tuple(c.strip() for c in args.conditions.split(",") if c.strip())
+    unknown = [c for c in conditions if c not in CONDITIONS]
+    if unknown or not conditions:
+        print(f"--conditions takes a comma-separated subset of {','.join(CONDITIONS)}, not {args.conditions!r}")
+        return 2
+    samples = find_samples(args.data)
+    if args.split != "all":
+        train, validation = split_samples(samples)
+        samples = validation if args.split == "validation" else train
+    if args.limit:
+        samples = samples[: args.limit]
+    generator = PatternGenerator(args.model_dir)
+    result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
+    print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}): "
+          + format_generation_metrics(result["metrics"], result["attributes"]))
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump(result, handle, indent=2)
+    if args.update_manifest:
+        from service.inference.models import read_manifest, write_manifest
+        from service.inference.pipeline import DIFFUSION
+
+        manifest = read_manifest(args.model_dir)
+        metrics = manifest["models"][DIFFUSION].setdefault("metrics", {})
+        metrics[",".join(conditions)] = {**result["metrics"], "attributes": result["attributes"], "split": args.split,
+                                         "data": str(args.data), "steps": args.steps, "guidance": args.guidance}
+        write_manifest(manifest, args.model_dir)
+    return 0
+
+
 def cmd_export(args) -> int:
+    if args.model == "text":
+        from model_export.text.export import export_text_encoder
+
+        entry = export_text_encoder(args.model_dir, args.version)
+        print(f"exported {entry['name']} {entry['version']}: {entry['metrics']}")
+        return 0
+    if args.model == "diffusion":
+        from model_export.diffusion.export import export_diffusion
+
+        entry = export_diffusion(args.ckpt or "runs/dit_cond/ckpt.pt", args.model_dir, args.version)
+        print(f"exported {entry['name']} {entry['version']} (conditions {','.join(entry['conditions'])}): "
+              f"sampler parity torch vs onnx {entry['parity_max_abs']:.2e}")
+        return 0
     from model_export.ae.export import export_autoencoder
 
-    entry = export_autoencoder(args.ckpt, args.model_dir, args.version)
+    entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, args.version)
     print(f"exported {entry['name']} {entry['version']}: latent {entry['latent_shape']}, files "
           + ", ".join(f"{role} {item['path']} ({item['sha256'][:12]})" for role, item in entry["files"].items()))
     return 0
 
 
 def cmd_evaluate(args) -> int:
+    if args.model == "generate":
+        return cmd_evaluate_generate(args)
     from model_export.ae.evaluate import evaluate_autoencoder, format_metrics
     from model_export.ae.export import write_metrics
     from model_export.data import find_samples, split_samples
@@ -53,23 +114,36 @@ def register(commands) -> None:
     from service.inference.models import MODEL_DIR
 
     p = commands.add_parser("train", help="train a model (torch)")
-    p.add_argument("model", choices=["ae"])
+    p.add_argument("model", choices=["ae", "diffusion"])
     p.add_argument("--config", required=True)
     p.set_defaults(run=cmd_train)
 
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")
-    p.add_argument("model", choices=["ae"])
-    p.add_argument("--ckpt", default="runs/ae/ckpt.pt")
+    p.add_argument("model", choices=["ae", "diffusion", "text"])
+    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt or runs/dit_cond/ckpt.pt)")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default="1.0.0")
     p.set_defaults(run=cmd_export)
 
     p = commands.add_parser("evaluate", help="evaluate a shipped model on a GarmentCodeData-layout folder")
-    p.add_argument("model", choices=["ae"])
+    p.add_argument("model", choices=["ae", "generate"])
     p.add_argument("--data", required=True)
+    p.add_argument("--conditions", default="text", help="generate: comma-separated subset of text,sketch,body")
+    p.add_argument("--steps", type=int, default=12, help="generate: sampler steps")
+    p.add_argument("--guidance", type=float, default=3.0, help="generate: classifier-free guidance scale")
+    p.add_argument("--diversity-seeds", type=int, default=3, help="generate: seeds per sample for diversity")
     p.add_argument("--split", choices=["all", "validation", "train"], default="all")
     p.add_argument("--limit", type=int, default=0)
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--json", help="also write the metrics and failures to this file")
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
     p.set_defaults(run=cmd_evaluate)
+
+    p = commands.add_parser("dataset", help="build the conditioned training set")
+    sub = p.add_subparsers(dest="action", required=True)
+    b = sub.add_parser("build", help="tensors, captions, sketches and body vectors of a GarmentCodeData-layout folder")
+    b.add_argument("--src", required=True)
+    b.add_argument("--out", required=True)
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--limit", type=int, default=0)
+    b.set_defaults(run=cmd_dataset_build)

@@ -1,0 +1,21 @@
+# Step 2 of the generator: the step-1 model plus the sketch-body fusion (strided CNN per view, body MLP,
+# 2-block fusion transformer, 39 slot queries) added after block 0 as the paper's normalized residual (eq. 4).
+# Trained: the new modules and the output projections of self- and cross-attention in every block.
+# Text and sketch are each dropped with probability 0.25.
+dataset_dir: runs/dataset
+model_dir: service/models
+out_dir: runs/dit_cond
+step: 2
+init_from: runs/dit_text/ckpt.pt
+model: DiT-S
+batch_size: 128
+learning_rate: 0.0002
+min_learning_rate: 0.00001
+warmup_steps: 100
+max_steps: 4000
+max_minutes: 45
+eval_interval: 200
+sketch_drop: 0.25
+threads: 2
+seed: 0
+plot_path: docs/diffusion_cond_training.png

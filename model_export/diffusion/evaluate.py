@@ -1,0 +1,107 @@
+"""Evaluation of the shipped generator: `sewingldm evaluate generate --data DIR --conditions text[,sketch][,body]`.
+
+For each sample, generate from its own conditions (a caption of its design, its clean front/back drawing, its
+body) through the runtime pipeline and score the result against the sample's real pattern: the Table-2
+metrics of the auto-encoder, the failure rate, attribute accuracy (attributes read back from the generated
+geometry versus the design's) and diversity across seeds (share of seed pairs whose patterns differ in panel
+set, and the mean latent distance between seeds).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+from tqdm import tqdm
+
+from model_export.data import Sample
+from model_export.dataset import CAPTIONS_PER_SAMPLE, sample_body, sample_design, sample_rng
+from service.conditions.attributes import attribute_agreement, design_attributes, pattern_attributes
+from service.conditions.captions import caption_variants
+from service.conditions.sketch import StrokeStyle, draw_outlines, preprocess_sketch, projected_views
+from service.inference.pipeline import GenerationFailed, GenerationRequest, PatternGenerator
+from service.pattern.metrics import ReconstructionScores
+
+CONDITIONS = ("text", "sketch", "body")
+
+
+def sample_request(sample: Sample, conditions: tuple[str, ...], seed: int, steps: int, guidance: float) -> tuple[GenerationRequest, object]:
+    """The generation request made from a sample's own conditions, and the sample's design attributes."""
+    spec = sample.load_pattern()
+    attributes = design_attributes(sample_design(sample))
+    prompt = None
+    if "text" in conditions:
+        captions = caption_variants(attributes, int(sample_rng(sample.sample_id, 1, "eval-caption").integers(2**31)), CAPTIONS_PER_SAMPLE)
+        prompt = captions[int(sample_rng(sample.sample_id, 1, "eval-pick").integers(len(captions)))]
+    front = back = None
+    if "sketch" in conditions:
+        views = projected_views(spec)
+        front = preprocess_sketch(draw_outlines(views["front"], StrokeStyle(width_px=2.0)))
+        back = preprocess_sketch(draw_outlines(views["back"], StrokeStyle(width_px=2.0)))
+    body = sample_body(sample) if "body" in conditions else {}
+    request = GenerationRequest(prompt=prompt, sketch_front=front, sketch_back=back, body=body, seed=seed, steps=steps, guidance=guidance)
+    return request, attributes
+
+
+def panel_set(spec) -> frozenset:
+    return frozenset(spec.pattern.panels)
+
+
+def evaluate_generation(
+    generator: PatternGenerator,
+    samples: list[Sample],
+    conditions: tuple[str, ...],
+    steps: int,
+    guidance: float,
+    diversity_seeds: int = 3,
+) -> dict:
+    scores = ReconstructionScores()
+    agreement: dict[str, list[bool]] = {}
+    differing_pairs, pairs, latent_distances, failed = 0, 0, [], []
+    for sample in tqdm(samples, desc="evaluate generate", unit="pattern", disable=not sys.stderr.isatty()):
+        request, attributes = sample_request(sample, conditions, seed=0, steps=steps, guidance=guidance)
+        try:
+            generated = generator.generate(request)[0]
+        except GenerationFailed:
+            scores.add(sample.load_pattern(), None, False, sample.sample_id)
+            failed.append(sample.sample_id)
+            continue
+        scores.add(sample.load_pattern(), generated, True, sample.sample_id)
+        for name, same in attribute_agreement(pattern_attributes(generated), attributes).items():
+            agreement.setdefault(name, []).append(bool(same))
+        if diversity_seeds > 1:
+            latents = [generator.autoencoder.encode_latent(generated)]
+            sets = [panel_set(generated)]
+            for seed in range(1, diversity_seeds):
+                request.seed = seed
+                try:
+                    other = generator.generate(request)[0]
+                except GenerationFailed:
+                    continue
+                latents.append(generator.autoencoder.encode_latent(other))
+                sets.append(panel_set(other))
+            for a in range(len(sets)):
+                for b in range(a + 1, len(sets)):
+                    pairs += 1
+                    differing_pairs += sets[a] != sets[b]
+                    latent_distances.append(float(np.abs(latents[a] - latents[b]).mean()))
+    metrics = scores.summary()
+    per_attribute = {name: float(np.mean(values)) for name, values in agreement.items()}
+    metrics["attribute_accuracy"] = float(np.mean([v for values in agreement.values() for v in values])) if agreement else 0.0
+    metrics["diversity_panel_sets"] = differing_pairs / pairs if pairs else 0.0
+    metrics["diversity_latent_l1"] = float(np.mean(latent_distances)) if latent_distances else 0.0
+    return {"metrics": metrics, "attributes": per_attribute, "failures": scores.failure_ids + failed}
+
+
+def format_generation_metrics(metrics: dict, attributes: dict) -> str:
+    m = metrics
+    text = (
+        f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
+        f"Panel L2 {m['panel_l2_cm']:.3f} cm, Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
+        f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%, "
+        f"attribute accuracy {100 * m['attribute_accuracy']:.1f}%, diversity: {100 * m['diversity_panel_sets']:.0f}% of seed pairs "
+        f"differ in panels, latent L1 {m['diversity_latent_l1']:.3f}"
+    )
+    if attributes:
+        text += "\n  attributes: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in sorted(attributes.items()))
+    return text

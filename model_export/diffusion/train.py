@@ -1,0 +1,250 @@
+"""Training of the latent diffusion model, in the paper's two steps (nanoGPT-style plain loop).
+
+    sewingldm train diffusion --config model_export/configs/diffusion_text.yaml   # step 1: text
+    sewingldm train diffusion --config model_export/configs/diffusion_cond.yaml   # step 2: + sketch, body
+
+Step 1 trains the whole DiT on text with the caption dropped (-> the empty prompt) 10% of the time.
+Step 2 starts from the step-1 checkpoint, adds the sketch-body fusion and trains only it and the output
+layers of self- and cross-attention in every block; text and sketch are each dropped with probability 0.25.
+`out_dir/ckpt.pt` holds model, optimizer, step, config, history and the latent scale; a rerun resumes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+import yaml
+from tqdm import tqdm
+
+from model_export.diffusion.data import DiffusionData, prepare_diffusion_data
+from model_export.diffusion.model import CONFIGS, DiTConfig, PatternDiT
+from service.inference.scheduler import TRAIN_TIMESTEPS, cosine_alphas_cumprod
+
+
+@dataclass
+class TrainConfig:
+    dataset_dir: str = "runs/dataset"
+    model_dir: str = "service/models"
+    out_dir: str = "runs/dit_text"
+    step: int = 1
+    init_from: str = ""  # step 2: the step-1 checkpoint
+    model: str = "DiT-S"
+    model_overrides: dict = field(default_factory=dict)
+    batch_size: int = 128
+    learning_rate: float = 3e-4
+    min_learning_rate: float = 1e-5
+    weight_decay: float = 0.0
+    warmup_steps: int = 200
+    max_steps: int = 20000
+    max_minutes: float = 120.0
+    eval_interval: int = 250
+    text_drop: float = 0.1
+    sketch_drop: float = 0.25
+    threads: int = 2
+    seed: int = 0
+    limit_samples: int = 0
+    plot_path: str = ""
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "TrainConfig":
+        values = yaml.safe_load(Path(path).read_text()) or {}
+        unknown = set(values) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"unknown config keys: {sorted(unknown)}")
+        return cls(**values)
+
+    def model_config(self) -> DiTConfig:
+        cfg = CONFIGS[self.model]()
+        for key, value in self.model_overrides.items():
+            setattr(cfg, key, value)
+        return cfg
+
+
+class Batches:
+    """Random training batches: a caption per sample, dropped conditions, noised latents at random t."""
+
+    def __init__(self, data: DiffusionData, rows: np.ndarray, cfg: TrainConfig, latent_scale: float, seed: int):
+        self.data, self.rows, self.cfg, self.scale = data, rows, cfg, latent_scale
+        self.rng = np.random.default_rng(seed)
+        self.abar = torch.from_numpy(cosine_alphas_cumprod()).float()
+
+    def conditions(self, rows: np.ndarray, rng: np.random.Generator, drop: bool = True) -> dict[str, torch.Tensor]:
+        d, b = self.data, len(rows)
+        caption = rng.integers(0, d.text.shape[1], b)
+        text = d.text[rows, caption].astype(np.float32)  # (B, L, 384)
+        mask = d.text_mask[rows, caption].copy()  # (B, L)
+        text_p = self.cfg.text_drop if self.cfg.step == 1 else self.cfg.sketch_drop
+        if drop:
+            dropped = rng.random(b) < text_p
+            text[dropped] = d.null_text.astype(np.float32)
+            mask[dropped] = d.null_mask
+        out = {"text": torch.from_numpy(text), "text_mask": torch.from_numpy(mask)}
+        if self.cfg.step == 2:
+            variant = rng.integers(0, d.sketches.shape[2], b)
+            sketch = d.sketches[rows, :, variant].astype(np.float32) / 255.0  # (B, 2, S, S)
+            present = np.ones(b, dtype=np.float32)
+            if drop:
+                present[rng.random(b) < self.cfg.sketch_drop] = 0.0
+            out.update(
+                sketch=torch.from_numpy(sketch), sketch_present=torch.from_numpy(present), body=torch.from_numpy(d.body[rows].astype(np.float32))
+            )
+        return out
+
+    def noised(self, rows: np.ndarray, rng: np.random.Generator, t: np.ndarray | None = None):
+        x0 = torch.from_numpy(self.data.latents[rows] / self.scale)  # (B, 39, 48)
+        t = rng.integers(0, TRAIN_TIMESTEPS, len(rows)) if t is None else t
+        noise = torch.from_numpy(rng.standard_normal(x0.shape).astype(np.float32))
+        abar = self.abar[torch.from_numpy(t)][:, None, None]  # (B, 1, 1)
+        x_t = abar.sqrt() * x0 + (1 - abar).sqrt() * noise
+        v = abar.sqrt() * noise - (1 - abar).sqrt() * x0
+        return x_t, torch.from_numpy(t), v
+
+    def next(self):
+        rows = self.rng.choice(self.rows, self.cfg.batch_size, replace=len(self.rows) < self.cfg.batch_size)
+        x_t, t, v = self.noised(rows, self.rng)
+        return x_t, t, v, self.conditions(rows, self.rng)
+
+
+def learning_rate(step: int, cfg: TrainConfig) -> float:
+    if step < cfg.warmup_steps:
+        return cfg.learning_rate * (step + 1) / cfg.warmup_steps
+    progress = min(1.0, (step - cfg.warmup_steps) / max(1, cfg.max_steps - cfg.warmup_steps))
+    return cfg.min_learning_rate + 0.5 * (cfg.learning_rate - cfg.min_learning_rate) * (1 + math.cos(math.pi * progress))
+
+
+@torch.no_grad()
+def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed: int = 1234) -> float:
+    """v-MSE on the validation rows at fixed noise, timesteps and captions (comparable between evaluations)."""
+    model.eval()
+    rng = np.random.default_rng(seed)
+    losses = []
+    for start in range(0, len(rows), 256):
+        chunk = rows[start : start + 256]
+        t = np.linspace(0, TRAIN_TIMESTEPS - 1, len(chunk)).astype(np.int64)
+        x_t, t, v = batches.noised(chunk, rng, t)
+        pred = model(x_t, t, **batches.conditions(chunk, rng, drop=False))
+        losses.append(float(((pred - v) ** 2).mean()) * len(chunk))
+    model.train()
+    return sum(losses) / max(1, len(rows))
+
+
+def build_model(cfg: TrainConfig) -> tuple[PatternDiT, float | None, dict | None]:
+    """The model of this step, and (for step 2) the latent scale and history of step 1."""
+    if cfg.step == 1:
+        return PatternDiT(cfg.model_config()), None, None
+    if not cfg.init_from:
+        raise ValueError("step 2 needs init_from: the step-1 checkpoint")
+    ckpt = torch.load(cfg.init_from, map_location="cpu", weights_only=False)
+    model = PatternDiT(DiTConfig(**ckpt["model_config"]))
+    model.load_state_dict(ckpt["model"])
+    model.add_conditions()
+    return model, float(ckpt["latent_scale"]), ckpt
+
+
+def train(cfg: TrainConfig) -> dict:
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(cfg.threads)
+    out_dir = Path(cfg.out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    data = prepare_diffusion_data(cfg.dataset_dir, cfg.model_dir, cfg.limit_samples)
+    train_rows = np.nonzero(~data.validation)[0]
+    val_rows = np.nonzero(data.validation)[0]
+    if len(val_rows) == 0:  # tiny sets (tests): validate on the training rows
+        val_rows = train_rows[: max(1, len(train_rows) // 4)]
+
+    model, step1_scale, _ = build_model(cfg)
+    latent_scale = step1_scale or float(data.latents[train_rows].std())
+    params = model.parameters() if cfg.step == 1 else model.step2_parameters()
+    if cfg.step == 2:
+        for p in model.parameters():
+            p.requires_grad_(False)
+        for p in model.step2_parameters():
+            p.requires_grad_(True)
+    optimizer = torch.optim.AdamW([p for p in params if p.requires_grad], lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    step, history = 0, {"step": [], "train_loss": [], "val_loss": []}
+    ckpt_path = out_dir / "ckpt.pt"
+    if ckpt_path.exists():
+        ckpt = torch.load(ckpt_path, map_location="cpu", weights_only=False)
+        model.load_state_dict(ckpt["model"])
+        optimizer.load_state_dict(ckpt["optimizer"])
+        step, history, latent_scale = ckpt["step"], ckpt["history"], ckpt["latent_scale"]
+        print(f"resumed from {ckpt_path} at step {step}")
+
+    def save() -> None:
+        torch.save(
+            {
+                "model": model.state_dict(),
+                "optimizer": optimizer.state_dict(),
+                "step": step,
+                "config": asdict(cfg),
+                "model_config": model.cfg.to_dict(),
+                "history": history,
+                "latent_scale": latent_scale,
+                "train_ids": [data.ids[i] for i in train_rows],
+            },
+            ckpt_path,
+        )
+
+    batches = Batches(data, train_rows, cfg, latent_scale, cfg.seed + step)
+    start, running = time.time(), []
+    bar = tqdm(total=cfg.max_steps, initial=step, desc=f"diffusion step {cfg.step}", unit="it")
+    model.train()
+    while step < cfg.max_steps and (time.time() - start) / 60 < cfg.max_minutes:
+        for group in optimizer.param_groups:
+            group["lr"] = learning_rate(step, cfg)
+        x_t, t, v, conditions = batches.next()
+        loss = ((model(x_t, t, **conditions) - v) ** 2).mean()
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+        optimizer.step()
+        running.append(float(loss))
+        step += 1
+        bar.update(1)
+        if step % cfg.eval_interval == 0 or step == cfg.max_steps:
+            val = validation_loss(model, batches, val_rows)
+            history["step"].append(step)
+            history["train_loss"].append(float(np.mean(running)))
+            history["val_loss"].append(val)
+            running = []
+            bar.set_postfix(train=f"{history['train_loss'][-1]:.4f}", val=f"{val:.4f}")
+            save()
+    bar.close()
+    if not history["step"] or history["step"][-1] != step:
+        history["step"].append(step)
+        history["train_loss"].append(float(np.mean(running)) if running else float("nan"))
+        history["val_loss"].append(validation_loss(model, batches, val_rows))
+    save()
+    if cfg.plot_path:
+        plot_history(history, cfg.plot_path, f"diffusion step {cfg.step}")
+    minutes = (time.time() - start) / 60
+    print(
+        f"diffusion step {cfg.step}: {step} steps in {minutes:.1f} min, train v-loss {history['train_loss'][-1]:.4f}, "
+        f"val v-loss {history['val_loss'][-1]:.4f}, latent scale {latent_scale:.4f}, {len(train_rows)} train / {len(val_rows)} val"
+    )
+    return {"step": step, "history": history, "checkpoint": str(ckpt_path)}
+
+
+def plot_history(history: dict, path: str | Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(history["step"], history["train_loss"], label="train v-MSE")
+    ax.plot(history["step"], history["val_loss"], label="validation v-MSE")
+    ax.set_xlabel("step")
+    ax.set_ylabel("loss")
+    ax.set_yscale("log")
+    ax.set_title(title)
+    ax.legend()
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

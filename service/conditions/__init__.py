@@ -1,0 +1,1 @@
+"""The conditions a pattern is generated from: text prompts, garment sketches, body measurements."""

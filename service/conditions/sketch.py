@@ -1,0 +1,280 @@
+"""Garment sketches: line drawings of a placed pattern, their augmentations, and the one preprocessing step.
+
+`draw_sketch` projects the panels placed in 3D orthographically onto the frontal plane (front or back view),
+paints them far-to-near so that nearer panels hide what is behind them, and strokes every outline: the
+result shows the silhouette and the visible seams. It draws in the body frame (`BODY_FRAME_CM`), the same
+for every garment.
+
+`preprocess_sketch` turns *any* image into the model's input: ink = 1 on a 0 background, cropped to the
+drawing and centred in a square. Training runs every drawing through it exactly as the service runs an
+upload, so a user's drawing, which never knows our body frame, looks like the training data: the model reads
+proportions (a mini skirt is wide and short, a maxi skirt tall) and takes absolute size from the body.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFilter
+
+from ..pattern.geometry import edge_polylines
+from ..pattern.placement import euler_to_matrix, panel_to_world
+from ..pattern.render import BODY_FRAME_CM
+from ..pattern.spec import Specification
+
+SKETCH_SIZE = 128  # model input: (128, 128) float32, ink 1, paper 0
+CANVAS_PX = 256  # training drawings are made at twice the input size, then preprocessed
+SKETCH_VIEWS = ("front", "back")
+INK_FLOOR = 0.12  # ink below this (paper texture, JPEG noise) is paper
+MARGIN = 0.06  # of the square's side, around the cropped drawing
+
+
+class SketchError(ValueError):
+    """An image that holds no usable drawing."""
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Projection of the placed panels
+# ----------------------------------------------------------------------------------------------------------
+
+def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str, list[np.ndarray]]:
+    """For each view, every panel's closed outline (M, 2) in cm on the frontal plane, far panels first.
+
+    The back view is seen from behind: x mirrored and the painter's order reversed.
+    """
+    placed = []
+    for panel in spec.pattern.panels.values():
+        outline_2d = np.concatenate([p[:-1] for p in edge_polylines(panel, samples_per_edge)])  # (M, 2)
+        world = panel_to_world(outline_2d, euler_to_matrix(panel.rotation), panel.translation)  # (M, 3)
+        placed.append((float(world[:, 2].mean()), world[:, :2]))
+    placed.sort(key=lambda item: item[0])  # far from a front viewer first
+    front = [xy.copy() for _, xy in placed]
+    back = [xy * np.array([-1.0, 1.0]) for _, xy in reversed(placed)]
+    return {"front": front, "back": back}
+
+
+def projected_outlines(spec: Specification, view: str, samples_per_edge: int = 12) -> list[np.ndarray]:
+    """The outlines of one view (see `projected_views`)."""
+    if view not in SKETCH_VIEWS:
+        raise ValueError(f"view must be one of {SKETCH_VIEWS}, not {view!r}")
+    return projected_views(spec, samples_per_edge)[view]
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Drawing, clean or augmented
+# ----------------------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class StrokeStyle:
+    """How a drawing is made: a clean one is the default; `random_style` draws hand-made looking ones."""
+
+    width_px: float = 2.0
+    jitter_cm: float = 0.0  # smooth wobble of the stroke
+    rotation_deg: float = 0.0
+    scale: tuple[float, float] = (1.0, 1.0)
+    shear: float = 0.0
+    shift_px: tuple[float, float] = (0.0, 0.0)
+    break_fraction: float = 0.0  # of the stroke length left out, in short gaps
+    double_offset_px: float = 0.0  # a second, offset stroke (sketchy redrawing); 0 = none
+    ink_level: float = 1.0  # darkness of the strokes
+    paper_level: float = 0.0  # brightness of the paper in "ink" units (0 = white paper)
+    blur_px: float = 0.0
+    noise: float = 0.0
+    closing_px: int = 0  # morphological closing of the ink (fills tiny gaps, thickens corners)
+    light_on_dark: bool = False
+    tint: tuple[float, float, float] = (0.0, 0.0, 0.0)  # colour of the ink, 0 = black
+
+
+def random_style(rng: np.random.Generator) -> StrokeStyle:
+    """A random drawing style: clean line art, hand drawings and edge maps of photos all fall in it."""
+    return StrokeStyle(
+        width_px=float(rng.uniform(1.0, 5.0)),
+        jitter_cm=float(rng.choice([0.0, rng.uniform(0.1, 1.2)], p=[0.3, 0.7])),
+        rotation_deg=float(rng.normal(0.0, 2.5)),
+        scale=(float(rng.uniform(0.9, 1.1)), float(rng.uniform(0.9, 1.1))),
+        shear=float(rng.normal(0.0, 0.04)),
+        shift_px=(float(rng.normal(0.0, 4.0)), float(rng.normal(0.0, 4.0))),
+        break_fraction=float(rng.choice([0.0, rng.uniform(0.05, 0.3)], p=[0.6, 0.4])),
+        double_offset_px=float(rng.choice([0.0, rng.uniform(1.0, 3.5)], p=[0.7, 0.3])),
+        ink_level=float(rng.uniform(0.55, 1.0)),
+        paper_level=float(rng.choice([0.0, rng.uniform(0.0, 0.2)], p=[0.5, 0.5])),
+        blur_px=float(rng.choice([0.0, rng.uniform(0.3, 1.2)], p=[0.5, 0.5])),
+        noise=float(rng.choice([0.0, rng.uniform(0.01, 0.08)], p=[0.5, 0.5])),
+        closing_px=int(rng.choice([0, 3], p=[0.9, 0.1])),
+        light_on_dark=bool(rng.random() < 0.2),
+        tint=tuple(float(v) for v in (rng.uniform(0.0, 0.5, 3) if rng.random() < 0.3 else np.zeros(3))),
+    )
+
+
+def _to_pixels(points_cm: np.ndarray, style: StrokeStyle, canvas_px: int) -> np.ndarray:
+    """Body-frame cm (M, 2), y up -> canvas pixels (M, 2), y down, with the style's small affine change."""
+    x0, y0, x1, y1 = BODY_FRAME_CM
+    side = max(x1 - x0, y1 - y0)
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    p = (points_cm - centre) / side  # (M, 2) in [-0.5, 0.5]
+    angle = np.deg2rad(style.rotation_deg)
+    linear = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]) @ np.array(
+        [[style.scale[0], style.shear], [0.0, style.scale[1]]]
+    )
+    p = p @ linear.T
+    pixels = np.empty_like(p)
+    pixels[:, 0] = (p[:, 0] + 0.5) * canvas_px + style.shift_px[0]
+    pixels[:, 1] = (0.5 - p[:, 1]) * canvas_px + style.shift_px[1]
+    return pixels
+
+
+def _wobble(outline: np.ndarray, jitter_cm: float, rng: np.random.Generator) -> np.ndarray:
+    """A smooth random displacement along a closed outline (M, 2): noise averaged over neighbours."""
+    noise = rng.normal(0.0, jitter_cm, outline.shape)  # (M, 2)
+    kernel = np.ones(5) / 5.0
+    smooth = np.stack([np.convolve(np.pad(noise[:, k], 2, mode="wrap"), kernel, "valid") for k in range(2)], axis=1)
+    return outline + smooth * np.sqrt(5.0)
+
+
+def _stroke(draw: ImageDraw.ImageDraw, pixels: np.ndarray, style: StrokeStyle, rng: np.random.Generator) -> None:
+    """Stroke a closed polyline, leaving out short pieces when the style breaks strokes."""
+    closed = np.vstack([pixels, pixels[:1]])
+    width = max(1, int(round(style.width_px)))
+    if style.break_fraction <= 0.0:
+        draw.line([tuple(p) for p in closed], fill=255, width=width, joint="curve")
+        return
+    keep = rng.random(len(closed) - 1) >= style.break_fraction
+    run: list[tuple[float, float]] = []
+    for k in range(len(closed) - 1):
+        if keep[k]:
+            run = run or [tuple(closed[k])]
+            run.append(tuple(closed[k + 1]))
+        elif run:
+            draw.line(run, fill=255, width=width, joint="curve")
+            run = []
+    if run:
+        draw.line(run, fill=255, width=width, joint="curve")
+
+
+def draw_sketch(
+    spec: Specification,
+    view: str = "front",
+    style: StrokeStyle | None = None,
+    rng: np.random.Generator | None = None,
+    canvas_px: int = CANVAS_PX,
+) -> Image.Image:
+    """A line drawing of the placed pattern in the body frame (dark ink on light paper unless styled)."""
+    return draw_outlines(projected_outlines(spec, view), style, rng, canvas_px)
+
+
+def draw_outlines(
+    outlines: list[np.ndarray],
+    style: StrokeStyle | None = None,
+    rng: np.random.Generator | None = None,
+    canvas_px: int = CANVAS_PX,
+) -> Image.Image:
+    """Projected outlines (far first, cm) -> an "L" or "RGB" image; one projection serves many styles."""
+    style = style or StrokeStyle()
+    rng = rng or np.random.default_rng(0)
+    ink = Image.new("L", (canvas_px, canvas_px), 0)
+    draw = ImageDraw.Draw(ink)
+    for outline in outlines:
+        if style.jitter_cm > 0.0:
+            outline = _wobble(outline, style.jitter_cm, rng)
+        pixels = _to_pixels(outline, style, canvas_px)
+        # Paper first: a nearer panel hides the strokes of the panels behind it.
+        draw.polygon([tuple(p) for p in pixels], fill=0)
+        _stroke(draw, pixels, style, rng)
+        if style.double_offset_px > 0.0:
+            offset = rng.normal(0.0, style.double_offset_px, 2)
+            _stroke(draw, pixels + offset, style, rng)
+    if style.closing_px:
+        ink = ink.filter(ImageFilter.MaxFilter(style.closing_px)).filter(ImageFilter.MinFilter(style.closing_px))
+    if style.blur_px > 0.0:
+        ink = ink.filter(ImageFilter.GaussianBlur(style.blur_px))
+    if style.ink_level < 1.0 or style.paper_level > 0.0:
+        # Ink darkness and grey paper as one lookup table over the 8-bit ink.
+        table = np.maximum(np.arange(256) * style.ink_level, style.paper_level * 255.0)
+        ink = ink.point([int(round(v)) for v in table])
+    amount = np.asarray(ink, dtype=np.float32)  # (H, W) in 0..255
+    if style.noise > 0.0:
+        amount = np.clip(amount + rng.standard_normal(amount.shape, dtype=np.float32) * (style.noise * 255.0), 0.0, 255.0)
+    if not any(style.tint):
+        paper = 255.0 - amount if not style.light_on_dark else amount
+        return Image.fromarray(paper.astype(np.uint8), "L")
+    amount = amount[..., None] / 255.0  # (H, W, 1)
+    rgb = (1.0 - amount) + amount * np.asarray(style.tint, dtype=np.float32)  # (H, W, 3) dark on light
+    if style.light_on_dark:
+        rgb = 1.0 - rgb
+    return Image.fromarray(np.round(rgb * 255.0).astype(np.uint8), "RGB")
+
+
+# ----------------------------------------------------------------------------------------------------------
+# The one preprocessing step, for training drawings and uploads alike
+# ----------------------------------------------------------------------------------------------------------
+
+def _percentile_u8(values: np.ndarray, q: float) -> float:
+    """The q-th percentile (0..100) of uint8 values, from their histogram (much cheaper than a sort)."""
+    counts = np.cumsum(np.bincount(values.ravel(), minlength=256))
+    return float(np.searchsorted(counts, counts[-1] * q / 100.0))
+
+
+def ink_map(image: Image.Image) -> np.ndarray:
+    """Any image -> ink amount (H, W) float32 in [0, 1]: the paper is read from the border, either polarity."""
+    if image.mode in ("RGBA", "LA", "PA") or (image.mode == "P" and "transparency" in image.info):
+        # A transparent background is paper; composite onto white so dark strokes stay ink.
+        rgba = image.convert("RGBA")
+        white = Image.new("RGBA", rgba.size, (255, 255, 255, 255))
+        image = Image.alpha_composite(white, rgba)
+    luminance = np.asarray(image.convert("L"))  # (H, W) uint8
+    border = np.concatenate([luminance[0], luminance[-1], luminance[:, 0], luminance[:, -1]])
+    paper = float(np.median(border))
+    if paper < 128.0:  # light strokes on a dark ground
+        luminance, paper = 255 - luminance, 255.0 - paper
+    darkest = _percentile_u8(luminance, 0.5)
+    contrast = max(paper - darkest, 25.0)
+    table = np.clip((paper - np.arange(256, dtype=np.float32)) / contrast, 0.0, 1.0)  # luminance -> ink
+    table[table < INK_FLOOR] = 0.0
+    return table[luminance]
+
+
+def _ink_extent(ink: np.ndarray) -> tuple[int, int, int, int]:
+    """(top, bottom, left, right) of the drawing. Noise specks must not stretch the crop, so the extent is
+    read from a 3x3 median of the ink (which keeps strokes of 2 px and more), or from the raw ink when the
+    strokes are all thinner than that."""
+    raw = ink > 0.3
+    median = np.asarray(Image.fromarray(raw.astype(np.uint8) * 255, "L").filter(ImageFilter.MedianFilter(3))) > 127
+    strong = median if median.sum() >= 8 else raw
+    rows = np.nonzero(strong.any(axis=1))[0]
+    cols = np.nonzero(strong.any(axis=0))[0]
+    if strong.sum() < 8:
+        raise SketchError("the sketch has no visible lines: draw dark strokes on a light background or the reverse")
+    return int(rows.min()), int(rows.max()) + 1, int(cols.min()), int(cols.max()) + 1
+
+
+def preprocess_sketch(image: Image.Image, size: int = SKETCH_SIZE) -> np.ndarray:
+    """Any image (size, aspect, colour, polarity) -> the model's sketch input (size, size) float32, ink 1.
+
+    The drawing is cropped to its ink, centred in a square with a margin, and resized; strokes are
+    thickened before a large downscale so that thin lines of a big image survive at the input size.
+    """
+    ink = ink_map(image)  # (H, W)
+    top, bottom, left, right = _ink_extent(ink)
+    ink = ink[top:bottom, left:right]
+    h, w = ink.shape
+    side = int(np.ceil(max(h, w) / (1.0 - 2.0 * MARGIN)))
+    square = np.zeros((side, side), dtype=np.uint8)
+    y, x = (side - h) // 2, (side - w) // 2
+    square[y : y + h, x : x + w] = np.round(ink * 255.0).astype(np.uint8)
+    picture = Image.fromarray(square, "L")
+    factor = side / size
+    if factor > 2.0:
+        # Keep about a 1.5 px stroke after the reduction: dilate by the reduction factor first.
+        kernel = int(factor * 0.75) * 2 + 1
+        picture = picture.filter(ImageFilter.MaxFilter(min(kernel, 15)))
+    picture = picture.resize((size, size), Image.Resampling.BOX if factor > 1.0 else Image.Resampling.BILINEAR)
+    out = np.asarray(picture)  # (size, size) uint8
+    inked = out[out > 0]
+    peak = _percentile_u8(inked, 99.0) if inked.size else 255.0
+    return np.clip(out.astype(np.float32) / max(peak, 64.0), 0.0, 1.0)
+
+
+def sketch_input(spec: Specification, view: str, style: StrokeStyle | None = None, rng: np.random.Generator | None = None) -> np.ndarray:
+    """The model input (SKETCH_SIZE, SKETCH_SIZE) of one drawing of the pattern: draw, then preprocess."""
+    return preprocess_sketch(draw_sketch(spec, view, style, rng))

@@ -1,0 +1,215 @@
+"""The generation pipeline: conditions -> diffusion sampler in latent space -> auto-encoder decoder -> pattern.
+
+The HTTP route builds a `GenerationRequest` and calls `PatternGenerator.generate`; nothing here knows HTTP.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+# Limits the service enforces (the route validates against them; the pipeline re-checks).
+MAX_PROMPT_CHARS = 1000
+MAX_SAMPLES = 4
+MIN_STEPS, MAX_STEPS, DEFAULT_STEPS = 1, 50, 12
+MIN_GUIDANCE, MAX_GUIDANCE, DEFAULT_GUIDANCE = 0.0, 20.0, 3.0
+MAX_SEED = 2**32 - 1
+
+
+@dataclass
+class GenerationRequest:
+    """What to generate from. At least one of `prompt` and `sketch_front`.
+
+    sketch_front / sketch_back: already preprocessed sketch arrays (see service.conditions.sketch).
+    body: measurements in cm / degrees, any subset of the 26 GarmentCode names (already range-checked).
+    """
+
+    prompt: str | None = None
+    sketch_front: np.ndarray | None = None
+    sketch_back: np.ndarray | None = None
+    body: dict[str, float] = field(default_factory=dict)
+    seed: int = 0
+    steps: int = DEFAULT_STEPS
+    guidance: float = DEFAULT_GUIDANCE
+    num_samples: int = 1
+
+
+class GenerationInputError(ValueError):
+    """A request the generator cannot take; `field` names the offending input (reported as 422)."""
+
+    def __init__(self, field_name: str, message: str):
+        super().__init__(f"{field_name}: {message}")
+        self.field = field_name
+        self.message = message
+
+
+DIFFUSION = "pattern-diffusion"
+MAX_GENERATION_ATTEMPTS = 4  # a sample whose decoded pattern stays invalid after repair is redrawn
+
+
+class GenerationFailed(RuntimeError):
+    """No valid pattern came out of the allowed attempts (never returned as a broken pattern)."""
+
+
+class DenoiserRuntime:
+    """onnxruntime session of the committed DiT denoiser: (x_t, t, text, [sketch, body]) -> v."""
+
+    def __init__(self, model_dir, threads: int | None = None):
+        import onnxruntime as ort
+
+        from .models import model_entry, session_options
+
+        self.entry = model_entry(DIFFUSION, model_dir)
+        self.session = ort.InferenceSession(
+            str(Path(model_dir) / self.entry["files"]["denoiser"]["path"]), session_options(threads), providers=["CPUExecutionProvider"]
+        )
+        self.inputs = {i.name for i in self.session.get_inputs()}
+        self.conditions = list(self.entry["conditions"])  # e.g. ["text"] or ["text", "sketch", "body"]
+        self.latent_scale = float(self.entry["latent_scale"])
+        self.clip_x0 = float(self.entry.get("clip_x0", 1.0)) / self.latent_scale
+
+    def __call__(self, x: np.ndarray, t: np.ndarray, feeds: dict[str, np.ndarray]) -> np.ndarray:
+        """x (B, 39, 48), t (B,) -> v (B, 39, 48); `feeds` holds the condition inputs for the batch."""
+        feed = {"latent": x.astype(np.float32), "timestep": t.astype(np.int64)}
+        feed.update({k: v for k, v in feeds.items() if k in self.inputs})
+        return self.session.run(None, feed)[0]
+
+
+def initial_noise(seed: int, sample: int, attempt: int, shape=(39, 48)) -> np.ndarray:
+    """x_T of one sample: fixed by (seed, sample index, attempt), float32."""
+    return np.random.default_rng([seed, sample, attempt]).standard_normal(shape).astype(np.float32)
+
+
+def guided_sample(
+    denoiser,
+    noise: np.ndarray,
+    conditional: dict[str, np.ndarray],
+    unconditional: dict[str, np.ndarray],
+    steps: int,
+    guidance: float,
+    clip_x0: float | None = None,
+) -> np.ndarray:
+    """DDIM with classifier-free guidance, conditional and unconditional passes batched in one call.
+
+    noise (B, 39, 48); condition dicts hold arrays of batch B. Returns x_0 (B, 39, 48) in scaled latent units.
+    `denoiser(x, t, feeds) -> v` is the ONNX session here and the torch model in the parity test.
+    """
+    from .scheduler import DDIMScheduler
+
+    scheduler = DDIMScheduler(steps, clip_x0=clip_x0)
+    b = noise.shape[0]
+    feeds = {k: np.concatenate([conditional[k], unconditional[k]]) for k in conditional}  # (2B, ...)
+    x = noise.astype(np.float64)
+    for index, t in enumerate(scheduler.timesteps):
+        v = denoiser(np.concatenate([x, x]).astype(np.float32), np.full(2 * b, t, dtype=np.int64), feeds).astype(np.float64)
+        v = v[b:] + guidance * (v[:b] - v[b:])  # (B, 39, 48)
+        x = scheduler.step(v, index, x)
+    return x
+
+
+def pad_tokens(features: np.ndarray, mask: np.ndarray, length: int) -> tuple[np.ndarray, np.ndarray]:
+    """(B, L, D), (B, L) -> padded to `length` tokens (padding masked out)."""
+    b, current, d = features.shape
+    out = np.zeros((b, length, d), dtype=np.float32)
+    out_mask = np.zeros((b, length), dtype=bool)
+    out[:, :current], out_mask[:, :current] = features, mask
+    return out, out_mask
+
+
+class PatternGenerator:
+    """Text / sketch / body -> valid GarmentCode patterns, through the committed ONNX models."""
+
+    def __init__(self, model_dir=None, threads: int | None = None):
+        from ..conditions.sketch import SKETCH_SIZE
+        from .autoencoder import PatternAutoEncoderRuntime
+        from .models import MODEL_DIR
+        from .text_encoder import TextEncoderRuntime
+
+        model_dir = MODEL_DIR if model_dir is None else model_dir
+        self.denoiser = DenoiserRuntime(model_dir, threads)
+        self.autoencoder = PatternAutoEncoderRuntime(model_dir, threads)
+        self.text_encoder = TextEncoderRuntime(model_dir, threads)
+        self.sketch_size = SKETCH_SIZE
+
+    def describe(self) -> list[dict]:
+        entries = []
+        for name, entry in ((DIFFUSION, self.denoiser.entry), ("pattern-autoencoder", self.autoencoder.entry), ("text-encoder", self.text_encoder.entry)):
+            entries.append({
+                "name": name,
+                "version": entry["version"],
+                "files": {role: item["sha256"] for role, item in entry["files"].items()},
+                "latent_shape": entry.get("latent_shape", self.autoencoder.entry["latent_shape"] if name == DIFFUSION else None),
+                "conditions": entry.get("conditions", []),
+            })
+        return entries
+
+    def condition_feeds(self, request: GenerationRequest) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """The denoiser's condition inputs for one sample (batch 1): (conditional, unconditional)."""
+        from ..conditions.body import complete_measurements, normalize_body
+
+        prompt = (request.prompt or "").strip()
+        features, mask = self.text_encoder.encode([prompt, ""])  # (2, L, 384), (2, L)
+        conditional = {"text_features": features[:1], "text_mask": mask[:1]}
+        unconditional = {"text_features": features[1:], "text_mask": mask[1:]}
+        if "sketch" in self.denoiser.conditions:
+            views = np.zeros((1, 2, self.sketch_size, self.sketch_size), dtype=np.float32)
+            present = request.sketch_front is not None
+            if present:
+                views[0, 0] = request.sketch_front
+                # One view given: the other view is the same drawing (a flat's back mostly mirrors its front).
+                views[0, 1] = request.sketch_back if request.sketch_back is not None else request.sketch_front[:, ::-1]
+            body = normalize_body(complete_measurements(request.body))[None].astype(np.float32)  # (1, 26)
+            conditional.update(sketch=views, sketch_present=np.array([float(present)], dtype=np.float32), body=body)
+            unconditional.update(sketch=np.zeros_like(views), sketch_present=np.zeros(1, dtype=np.float32), body=body)
+        elif request.sketch_front is not None and not prompt:
+            raise GenerationInputError("sketch", "the installed generator takes text only; give a prompt")
+        return conditional, unconditional
+
+    def generate(self, request: GenerationRequest) -> list:
+        """`num_samples` valid patterns; a sample that decodes invalid is redrawn with its next attempt."""
+        check_request(request)
+        results: list = [None] * request.num_samples
+        attempts = [0] * request.num_samples
+        for _ in range(MAX_GENERATION_ATTEMPTS):
+            pending = [i for i, r in enumerate(results) if r is None]
+            if not pending:
+                break
+            sub = GenerationRequest(**{**request.__dict__, "num_samples": len(pending)})
+            # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
+            latents = self._latents_for(sub, pending, [attempts[i] for i in pending])
+            for i, latent in zip(pending, latents):
+                decoded = self.autoencoder.decode_latent(latent)
+                if decoded.valid:
+                    results[i] = decoded.specification
+                else:
+                    attempts[i] += 1
+        if any(r is None for r in results):
+            raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
+        return results
+
+    def _latents_for(self, request: GenerationRequest, indices: list[int], attempts: list[int]) -> np.ndarray:
+        conditional, unconditional = self.condition_feeds(request)
+        n = len(indices)
+        repeat = lambda feeds: {k: np.repeat(v, n, axis=0) for k, v in feeds.items()}  # noqa: E731
+        noise = np.stack([initial_noise(request.seed, i, a) for i, a in zip(indices, attempts)])  # (n, 39, 48)
+        x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, request.guidance, self.denoiser.clip_x0)
+        latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 312, 6)
+        return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
+
+
+def check_request(request: GenerationRequest) -> None:
+    """The limits of a request (the HTTP layer checks them first; this guards direct callers)."""
+    if not (request.prompt and request.prompt.strip()) and request.sketch_front is None:
+        raise GenerationInputError("prompt", "give a prompt, a sketch, or both")
+    if request.prompt is not None and len(request.prompt) > MAX_PROMPT_CHARS:
+        raise GenerationInputError("prompt", f"at most {MAX_PROMPT_CHARS} characters, not {len(request.prompt)}")
+    if not 1 <= request.num_samples <= MAX_SAMPLES:
+        raise GenerationInputError("num_samples", f"must be in 1..{MAX_SAMPLES}")
+    if not MIN_STEPS <= request.steps <= MAX_STEPS:
+        raise GenerationInputError("steps", f"must be in {MIN_STEPS}..{MAX_STEPS}")
+    if not (MIN_GUIDANCE <= request.guidance <= MAX_GUIDANCE) or not np.isfinite(request.guidance):
+        raise GenerationInputError("guidance", f"must be in {MIN_GUIDANCE}..{MAX_GUIDANCE}")
+    if not 0 <= request.seed <= MAX_SEED:
+        raise GenerationInputError("seed", f"must be in 0..{MAX_SEED}")

@@ -1,0 +1,102 @@
+"""The DiT denoiser, the numpy DDIM scheduler, and torch/ONNX sampler parity (tiny configurations)."""
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+
+from model_export.diffusion.model import DiT_Tiny, PatternDiT, count_flops_per_step, normalized_residual  # noqa: E402
+from service.inference.scheduler import DDIMScheduler, cosine_alphas_cumprod, v_target  # noqa: E402
+
+
+def randomized(model):
+    """A model with every weight random (the zero-initialised output would hide errors)."""
+    torch.manual_seed(0)
+    with torch.no_grad():
+        for p in model.parameters():
+            p.normal_(0.0, 0.1)
+    return model.eval()
+
+
+def inputs(batch=2, tokens=5, conditions=False):
+    g = torch.Generator().manual_seed(1)
+    args = [torch.randn(batch, 39, 48, generator=g), torch.tensor([10, 900][:batch]), torch.randn(batch, tokens, 384, generator=g),
+            torch.ones(batch, tokens, dtype=torch.bool)]
+    if conditions:
+        args += [torch.rand(batch, 2, 128, 128, generator=g), torch.ones(batch), torch.randn(batch, 26, generator=g)]
+    return args
+
+
+def test_ddim_recovers_x0_exactly_from_the_true_v():
+    abar = cosine_alphas_cumprod()
+    scheduler = DDIMScheduler(10)
+    assert scheduler.timesteps[0] == 999 and len(scheduler.timesteps) == 10
+    rng = np.random.default_rng(0)
+    x0, noise = rng.standard_normal((3, 39, 48)), rng.standard_normal((3, 39, 48))
+    x = np.sqrt(abar[999]) * x0 + np.sqrt(1 - abar[999]) * noise
+    for index, t in enumerate(scheduler.timesteps):
+        eps = (x - np.sqrt(abar[t]) * x0) / np.sqrt(1 - abar[t])
+        x = scheduler.step(v_target(x0, eps, abar[t]), index, x)
+    np.testing.assert_allclose(x, x0, atol=1e-9)
+
+
+def test_scheduler_rejects_impossible_step_counts():
+    with pytest.raises(ValueError):
+        DDIMScheduler(0)
+
+
+def test_a_fresh_model_predicts_zero_and_every_block_starts_as_identity():
+    model = PatternDiT(DiT_Tiny()).eval()
+    with torch.no_grad():
+        assert torch.count_nonzero(model(*inputs())) == 0
+
+
+def test_padding_the_text_does_not_change_the_prediction():
+    model = randomized(PatternDiT(DiT_Tiny()))
+    x, t, text, mask = inputs(tokens=5)
+    padded = torch.cat([text, torch.randn(2, 3, 384)], dim=1)
+    padded_mask = torch.cat([mask, torch.zeros(2, 3, dtype=torch.bool)], dim=1)
+    with torch.no_grad():
+        torch.testing.assert_close(model(x, t, text, mask), model(x, t, padded, padded_mask), atol=1e-5, rtol=1e-5)
+
+
+def test_the_fused_residual_has_the_latent_features_statistics():
+    f_bs, f_z = torch.randn(2, 39, 16) * 5 + 3, torch.randn(2, 39, 16) * 0.5 - 1
+    residual = normalized_residual(f_bs, f_z) - f_z
+    torch.testing.assert_close(residual.mean(dim=(1, 2)), f_z.mean(dim=(1, 2)), atol=1e-4, rtol=1e-4)
+    torch.testing.assert_close(residual.std(dim=(1, 2)), f_z.std(dim=(1, 2)), atol=1e-4, rtol=1e-4)
+
+
+def test_step_two_trains_only_the_new_modules_and_the_attention_output_layers():
+    model = PatternDiT(DiT_Tiny())
+    model.add_conditions()
+    trained = {id(p) for p in model.step2_parameters()}
+    names = [n for n, p in model.named_parameters() if id(p) in trained]
+    assert all(n.startswith("fusion.") or n.endswith(("attn.proj.weight", "attn.proj.bias")) for n in names)
+    in_blocks = [n for n in names if n.startswith("blocks.")]
+    assert sum(n.split(".")[2] == "attn" for n in in_blocks) == 2 * len(model.blocks)  # weight and bias per block
+    assert sum(n.split(".")[2] == "cross_attn" for n in in_blocks) == 2 * len(model.blocks)
+    with torch.no_grad():
+        out = model.eval()(*inputs(conditions=True))
+    assert out.shape == (2, 39, 48)
+
+
+def test_the_flop_count_grows_with_the_conditions():
+    cfg = DiT_Tiny()
+    text_only = count_flops_per_step(cfg)
+    cfg.with_conditions = True
+    assert count_flops_per_step(cfg) > text_only > 0
+
+
+@pytest.mark.parametrize("conditions", [False, True])
+def test_torch_and_onnx_sample_the_same_latent(tmp_path, conditions):
+    pytest.importorskip("onnx")
+    from model_export.diffusion.export import export_denoiser, sampler_parity
+
+    model = PatternDiT(DiT_Tiny())
+    if conditions:
+        model.add_conditions()
+    model = randomized(model)
+    path = tmp_path / "dit.onnx"
+    names = export_denoiser(model, path)
+    assert sampler_parity(model, path, names, steps=6) < 1e-3

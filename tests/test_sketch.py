@@ -1,0 +1,72 @@
+"""Garment sketches: drawing a placed pattern, augmentations, and the one preprocessing step for any image."""
+
+import io
+
+import numpy as np
+import pytest
+from PIL import Image, ImageDraw
+
+from service.conditions.sketch import (
+    SKETCH_SIZE, SketchError, StrokeStyle, draw_sketch, preprocess_sketch, projected_views, random_style, sketch_input,
+)
+
+
+def test_a_sketch_is_ink_on_zero_at_the_model_size(skirt_spec):
+    x = sketch_input(skirt_spec, "front")
+    assert x.shape == (SKETCH_SIZE, SKETCH_SIZE) and x.dtype == np.float32
+    assert 0.0 <= x.min() and x.max() <= 1.0
+    assert 0.01 < (x > 0.5).mean() < 0.5  # strokes, not a filled blob or nothing
+    assert x[0].max() < 0.5 and x[-1].max() < 0.5  # a margin around the drawing
+
+
+def test_the_back_view_mirrors_the_front_and_reverses_the_painters_order(skirt_spec):
+    views = projected_views(skirt_spec)
+    assert len(views["front"]) == len(views["back"]) == len(skirt_spec.pattern.panels)
+    np.testing.assert_allclose(views["back"][-1][:, 0], -views["front"][0][:, 0])
+
+
+def test_drawings_are_deterministic_for_a_seed(skirt_spec):
+    a = sketch_input(skirt_spec, "front", random_style(np.random.default_rng(3)), np.random.default_rng(4))
+    b = sketch_input(skirt_spec, "front", random_style(np.random.default_rng(3)), np.random.default_rng(4))
+    np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("light_on_dark", [False, True])
+def test_polarity_colour_and_size_of_an_upload_do_not_change_what_the_model_sees(skirt_spec, light_on_dark):
+    clean = preprocess_sketch(draw_sketch(skirt_spec, "front", StrokeStyle(width_px=3)))
+    styled = StrokeStyle(width_px=3, light_on_dark=light_on_dark, tint=(0.1, 0.1, 0.6))
+    image = draw_sketch(skirt_spec, "front", styled).resize((700, 700))
+    other = preprocess_sketch(image)
+    overlap = ((clean > 0.5) & (other > 0.5)).sum() / max(1, (clean > 0.5).sum())
+    assert overlap > 0.6
+
+
+def test_transparent_png_strokes_count_as_ink():
+    image = Image.new("RGBA", (300, 200), (0, 0, 0, 0))
+    ImageDraw.Draw(image).rectangle([40, 30, 260, 170], outline=(0, 0, 0, 255), width=4)
+    x = preprocess_sketch(image)
+    assert (x > 0.5).mean() > 0.02
+
+
+def test_a_photo_edge_map_with_noise_is_cropped_to_the_drawing_not_the_noise():
+    rng = np.random.default_rng(0)
+    paper = np.full((400, 400), 235.0) + rng.normal(0, 20, (400, 400))
+    paper[150:152, 100:300] = 10  # a 2 px wide line in the middle
+    paper[150:250, 100:102] = 10
+    x = preprocess_sketch(Image.fromarray(np.clip(paper, 0, 255).astype(np.uint8), "L"))
+    # The drawing (200 x 100 px) fills the width of the square: cropped to it, not to the noisy page.
+    cols = np.nonzero((x > 0.5).sum(axis=0) > 0)[0]
+    assert cols.max() - cols.min() > 0.8 * SKETCH_SIZE
+
+
+def test_a_blank_image_is_a_clear_error():
+    with pytest.raises(SketchError, match="no visible lines"):
+        preprocess_sketch(Image.new("RGB", (64, 64), "white"))
+
+
+def test_a_jpeg_round_trip_keeps_the_drawing(skirt_spec):
+    buffer = io.BytesIO()
+    draw_sketch(skirt_spec, "front").save(buffer, "JPEG", quality=60)
+    x = preprocess_sketch(Image.open(io.BytesIO(buffer.getvalue())))
+    clean = preprocess_sketch(draw_sketch(skirt_spec, "front"))
+    assert ((x > 0.5) & (clean > 0.5)).sum() / (clean > 0.5).sum() > 0.7
