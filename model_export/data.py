@@ -19,6 +19,65 @@ from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS, R
 from service.pattern.spec import Specification, SpecificationError, load_specification, pattern_id, specification_files
 
 
+# libyaml's C parser where present: a design file takes ~165 ms with the pure-Python one, ~10 ms with it.
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def load_yaml(path: Path) -> dict:
+    """A YAML file as plain data (safe loading)."""
+    return yaml.load(Path(path).read_text(encoding="utf-8"), Loader=_YAML_LOADER) or {}
+
+
+_SCALARS = {"null": None, "~": None, "": None, "true": True, "false": False}
+
+
+def _scalar(text: str):
+    text = text.strip()
+    if text in _SCALARS:
+        return _SCALARS[text]
+    if len(text) >= 2 and text[0] == text[-1] and text[0] in "'\"":
+        return text[1:-1]
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_design_values(path: Path) -> dict:
+    """A GarmentCode design-parameter file as its tree of chosen values: {"design": {"meta": {"upper": {"v": ...}}}}.
+
+    Only the `v:` of each parameter is kept (its range, type and probability are the space, not the design).
+    A design file holds ~900 lines of which ~120 are values; reading just those is ~20x faster than YAML
+    parsing (which dominated the dataset build). A file in any other shape falls back to the YAML parser.
+    """
+    root: dict = {}
+    stack: list[tuple[int, dict]] = [(-1, root)]
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
+        stripped = line.lstrip(" ")
+        if not stripped or stripped.startswith(("#", "- ")) or stripped == "-":
+            continue
+        indent = len(line) - len(stripped)
+        key, sep, value = stripped.partition(":")
+        if not sep:
+            return load_yaml(path)
+        while stack[-1][0] >= indent:
+            stack.pop()
+        parent = stack[-1][1]
+        if key == "v":
+            if not value.strip() or value.strip()[0] in "[{|>&*!":
+                return load_yaml(path)  # a block or flow value: let the real parser read it
+            parent["v"] = _scalar(value)
+        elif not value.strip() and key != "range":  # a range is a block list of the space, not a parameter
+            child: dict = {}
+            parent[key] = child
+            stack.append((indent, child))
+    return root
+
+
 @dataclass(frozen=True)
 class Sample:
     """The files of one GarmentCodeData sample."""
@@ -32,10 +91,10 @@ class Sample:
         return load_specification(self.specification)
 
     def load_design(self) -> dict:
-        return yaml.safe_load(self.design_params.read_text()) if self.design_params else {}
+        return read_design_values(self.design_params) if self.design_params else {}
 
     def load_body(self) -> dict:
-        return yaml.safe_load(self.body_measurements.read_text()) if self.body_measurements else {}
+        return load_yaml(self.body_measurements) if self.body_measurements else {}
 
 
 def find_samples(root: str | Path) -> list[Sample]:

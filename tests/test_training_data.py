@@ -45,3 +45,29 @@ def test_the_shared_data_splits_into_disjoint_train_and_validation():
     assert len(train) + len(validation) == 2761 and 200 < len(validation) < 350
     assert not {s.sample_id for s in train} & {s.sample_id for s in validation}
     assert ids_hash(train) != ids_hash(validation)
+
+
+def _chosen_values(tree):
+    """The YAML tree reduced to each parameter's chosen value, as read_design_values keeps it."""
+    if isinstance(tree, dict):
+        if "v" in tree and ("range" in tree or "type" in tree):
+            return {"v": tree["v"]}
+        return {k: _chosen_values(v) for k, v in tree.items() if isinstance(v, dict)}
+    return tree
+
+
+@needs_shared_data
+def test_the_fast_design_reader_gives_the_values_the_yaml_parser_gives():
+    from model_export.data import load_yaml, read_design_values
+
+    files = sorted(GARMENTCODEDATA.glob("*/*_design_params.yaml"))[::25]
+    for path in files:
+        assert read_design_values(path) == _chosen_values(load_yaml(path)), path.name
+
+
+def test_a_design_file_in_another_shape_falls_back_to_the_yaml_parser(tmp_path):
+    from model_export.data import read_design_values
+
+    path = tmp_path / "d.yaml"
+    path.write_text("design:\n  meta:\n    upper:\n      v: [Shirt, FittedShirt]\n")
+    assert read_design_values(path) == {"design": {"meta": {"upper": {"v": ["Shirt", "FittedShirt"]}}}}

@@ -203,7 +203,7 @@ def train(cfg: TrainConfig) -> dict:
         loss.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
         optimizer.step()
-        running.append(float(loss))
+        running.append(loss.item())
         step += 1
         bar.update(1)
         if step % cfg.eval_interval == 0 or step == cfg.max_steps:

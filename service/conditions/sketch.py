@@ -236,16 +236,17 @@ def ink_map(image: Image.Image) -> np.ndarray:
 
 def _ink_extent(ink: np.ndarray) -> tuple[int, int, int, int]:
     """(top, bottom, left, right) of the drawing. Noise specks must not stretch the crop, so the extent is
-    read from a 3x3 median of the ink (which keeps strokes of 2 px and more), or from the raw ink when the
-    strokes are all thinner than that."""
+    read from the ink eroded by a 2x2 block (strokes of 2 px and more survive it, isolated specks do not),
+    or from the raw ink when the strokes are all thinner than that."""
     raw = ink > 0.3
-    median = np.asarray(Image.fromarray(raw.astype(np.uint8) * 255, "L").filter(ImageFilter.MedianFilter(3))) > 127
-    strong = median if median.sum() >= 8 else raw
-    rows = np.nonzero(strong.any(axis=1))[0]
-    cols = np.nonzero(strong.any(axis=0))[0]
+    eroded = raw[:-1, :-1] & raw[1:, :-1] & raw[:-1, 1:] & raw[1:, 1:]  # (H-1, W-1)
+    strong = eroded if eroded.sum() >= 8 else raw
     if strong.sum() < 8:
         raise SketchError("the sketch has no visible lines: draw dark strokes on a light background or the reverse")
-    return int(rows.min()), int(rows.max()) + 1, int(cols.min()), int(cols.max()) + 1
+    rows = np.nonzero(strong.any(axis=1))[0]
+    cols = np.nonzero(strong.any(axis=0))[0]
+    extra = 1 if strong is eroded else 0  # an eroded pixel stands for its 2x2 block
+    return int(rows.min()), int(rows.max()) + 1 + extra, int(cols.min()), int(cols.max()) + 1 + extra
 
 
 def preprocess_sketch(image: Image.Image, size: int = SKETCH_SIZE) -> np.ndarray:

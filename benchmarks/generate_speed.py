@@ -1,0 +1,79 @@
+"""Benchmark: generation of one pattern on this machine's CPU cores, as the service runs it.
+
+    python benchmarks/generate_speed.py [--steps 12] [--guidance 3] [--repeats 20] [--threads T] [--sketch]
+
+Prints, median and p90 over the prompts: the text encoder, the whole sampler (all steps, guidance batched),
+the decoder with repair and validation, and end to end; plus the denoiser's FLOPs per call and per pattern.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from service.inference.pipeline import GenerationRequest, PatternGenerator, guided_sample, initial_noise  # noqa: E402
+
+PROMPTS = [
+    "a fitted t-shirt with short sleeves",
+    "long pants with a straight waistband",
+    "a knee-length circle skirt",
+    "hooded top with long sleeves and a pencil skirt",
+    "strapless top with a full-length godet skirt",
+]
+
+
+def percentile(values: list[float], q: float) -> float:
+    return float(np.percentile(values, q))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=12)
+    parser.add_argument("--guidance", type=float, default=3.0)
+    parser.add_argument("--repeats", type=int, default=20)
+    parser.add_argument("--threads", type=int, default=None)
+    parser.add_argument("--sketch", action="store_true", help="also give a sketch (exercises the fusion inputs)")
+    args = parser.parse_args()
+    generator = PatternGenerator(threads=args.threads)
+    sketch = None
+    if args.sketch:
+        sketch = np.zeros((128, 128), dtype=np.float32)
+        sketch[20:108, 30] = sketch[20:108, 98] = sketch[20, 30:98] = sketch[108, 30:98] = 1.0
+    text_ms, sampler_ms, decode_ms, total_ms = [], [], [], []
+    generator.generate(GenerationRequest(prompt=PROMPTS[0], steps=args.steps, guidance=args.guidance))  # warm up
+    for k in range(args.repeats):
+        request = GenerationRequest(prompt=PROMPTS[k % len(PROMPTS)], sketch_front=sketch, seed=k, steps=args.steps, guidance=args.guidance)
+        t0 = time.perf_counter()
+        conditional, unconditional = generator.condition_feeds(request)
+        t1 = time.perf_counter()
+        x0 = guided_sample(generator.denoiser, initial_noise(k, 0, 0)[None], conditional, unconditional, args.steps, args.guidance,
+                           generator.denoiser.clip_x0)
+        t2 = time.perf_counter()
+        latent = generator.autoencoder.quantize(np.clip(x0 * generator.denoiser.latent_scale, -1, 1)).reshape(generator.autoencoder.latent_shape)
+        generator.autoencoder.decode_latent(latent)
+        t3 = time.perf_counter()
+        generator.generate(request)
+        t4 = time.perf_counter()
+        text_ms.append((t1 - t0) * 1e3)
+        sampler_ms.append((t2 - t1) * 1e3)
+        decode_ms.append((t3 - t2) * 1e3)
+        total_ms.append((t4 - t3) * 1e3)
+    flops = generator.denoiser.entry.get("flops_per_call", 0)
+    for name, values in (("text encoder", text_ms), ("sampler", sampler_ms), ("decode+repair", decode_ms), ("generate() end to end", total_ms)):
+        print(f"{name:>22}: median {statistics.median(values):7.1f} ms, p90 {percentile(values, 90):7.1f} ms")
+    print(
+        f"summary: {args.steps} steps x 2 (guidance) = {2 * args.steps} denoiser evaluations, {flops / 1e9:.2f} GFLOP per call, "
+        f"{2 * args.steps * flops / 1e9:.1f} GFLOP per pattern; sampler median {statistics.median(sampler_ms) / 1e3:.3f} s, "
+        f"end to end median {statistics.median(total_ms) / 1e3:.3f} s"
+    )
+
+
+if __name__ == "__main__":
+    main()

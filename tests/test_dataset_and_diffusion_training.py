@@ -1,0 +1,75 @@
+"""The conditioned training set (`sewingldm dataset build`) and the two diffusion training steps, tiny."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+from conftest import GARMENTCODEDATA, needs_shared_data
+
+torch = pytest.importorskip("torch")
+
+from model_export.dataset import build_dataset, load_dataset  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def small_source(tmp_path_factory):
+    """Eight real samples in their own layout (copied into a temporary folder, never into the project)."""
+    if not GARMENTCODEDATA.is_dir():
+        pytest.skip("the real GarmentCodeData samples (../shared/data/garmentcodedata) are not on this machine")
+    root = tmp_path_factory.mktemp("src")
+    for folder in sorted(p for p in GARMENTCODEDATA.iterdir() if p.is_dir())[:8]:
+        shutil.copytree(folder, root / folder.name)
+    return root
+
+
+@pytest.fixture(scope="module")
+def built(small_source, tmp_path_factory):
+    out = tmp_path_factory.mktemp("dataset")
+    build_dataset(small_source, out, seed=0)
+    return out
+
+
+@needs_shared_data
+def test_the_built_set_holds_every_condition_of_every_sample(built):
+    data = load_dataset(built)
+    n = len(data["index"]["ids"])
+    assert n == 8 and data["edge_features"].shape == (n, 39 * 37, 29)
+    assert data["sketches"].shape == (n, 2, 2, 128, 128) and data["sketches"].dtype == np.uint8
+    assert data["body"].shape == (n, 26) and np.isfinite(data["body"]).all()
+    assert all(len(c) == 8 and all(isinstance(t, str) and t for t in c) for c in data["captions"])
+    assert (data["sketches"].reshape(n * 4, -1).max(axis=1) > 0).all()  # every drawing has strokes
+
+
+@needs_shared_data
+def test_the_build_is_deterministic(small_source, built, tmp_path):
+    build_dataset(small_source, tmp_path, seed=0)
+    a, b = load_dataset(built), load_dataset(tmp_path)
+    np.testing.assert_array_equal(a["sketches"], b["sketches"])
+    np.testing.assert_array_equal(a["edge_features"], b["edge_features"])
+    assert a["captions"] == b["captions"]
+
+
+@needs_shared_data
+def test_both_training_steps_run_resume_and_export_a_sampler_that_matches_torch(built, tmp_path):
+    from model_export.diffusion.export import export_diffusion
+    from model_export.diffusion.train import TrainConfig, train
+
+    common = dict(dataset_dir=str(built), model="DiT-Tiny", batch_size=4, warmup_steps=2, eval_interval=3, threads=1)
+    step1 = TrainConfig(out_dir=str(tmp_path / "text"), step=1, max_steps=4, **common)
+    first = train(step1)
+    assert first["step"] == 4 and np.isfinite(first["history"]["val_loss"]).all()
+    step1.max_steps = 6
+    assert train(step1)["step"] == 6  # resumed from its checkpoint, not restarted
+
+    step2 = TrainConfig(out_dir=str(tmp_path / "cond"), step=2, init_from=str(tmp_path / "text" / "ckpt.pt"), max_steps=3, **common)
+    result = train(step2)
+    ckpt = torch.load(result["checkpoint"], weights_only=False)
+    before = torch.load(tmp_path / "text" / "ckpt.pt", weights_only=False)["model"]
+    frozen = [k for k in before if k.startswith("blocks.0.mlp")]
+    assert all(torch.equal(before[k], ckpt["model"][k]) for k in frozen)  # step 2 leaves the MLPs alone
+
+    model_dir = tmp_path / "models"
+    shutil.copytree("service/models", model_dir)
+    entry = export_diffusion(result["checkpoint"], model_dir)
+    assert entry["conditions"] == ["text", "sketch", "body"] and entry["parity_max_abs"] < 1e-3
