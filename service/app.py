@@ -1,54 +1,86 @@
-"""The HTTP application: `uvicorn service.app:app`.
+"""The HTTP application: `uvicorn service.app:app` (or `sewingldm serve`, which sets workers and threads).
 
-Routes stay thin; the pattern format lives in `service.pattern`. This first version serves health and
-pattern validation; the model endpoints (/encode, /decode, /generate) arrive with the trained models.
+The app is assembled here; the parts live in `service.api`: request and response models (schemas), shared
+dependencies, error handlers, admission control, metrics, logs and the routes. Models are loaded once per
+worker at startup (the lifespan) into `app.state`; routes reach them through dependencies.
+
+    request -> RequestContextMiddleware (request id, metrics, access log) -> route
+            -> Admission (bounded slots and queue, deadline) -> model call in a thread -> JSON or picture
 """
 
 from __future__ import annotations
 
-from typing import Any
+from contextlib import asynccontextmanager
 
-from fastapi import Body, FastAPI
-from fastapi.responses import JSONResponse
-from pydantic import BaseModel
+from fastapi import FastAPI
+from fastapi.middleware.cors import CORSMiddleware
 
-from .pattern.validation import validate_document
+from .api.admission import Admission
+from .api.errors import install_error_handlers
+from .api.logs import configure_logging
+from .api.metrics import Metrics
+from .api.middleware import DeclaredBodySizeMiddleware, RequestContextMiddleware
+from .api.openapi import include_body_schemas
+from .api.registry import load_models
+from .api.routes import demo, generate, health, models, patterns
+from .api.schemas import GenerateFormRequest, GenerateJSONRequest
+from .api.settings import MAX_BODY_BYTES, Settings
 
-app = FastAPI(
-    title="SewingLDM-serve",
-    version="0.1.0",
-    description="Sewing patterns (GarmentCode specification JSON) from text, sketches and body measurements.",
-)
+DESCRIPTION = """Sewing patterns (GarmentCode specification JSON) from text, sketches and body measurements.
 
+Errors have one shape, `{"detail": ..., "problems": [{"where": ..., "what": ...}]}` (problems only where
+there are some). When the service is started with `API_KEY`, the pattern, generation and model endpoints
+need the header `X-API-Key`. Request bodies are limited to 10 MB."""
 
-class Health(BaseModel):
-    status: str
-
-
-class ProblemOut(BaseModel):
-    where: str
-    what: str
-
-
-class ValidationReport(BaseModel):
-    valid: bool
-    problems: list[ProblemOut]
-
-
-@app.get("/livez", response_model=Health, tags=["health"])
-def livez() -> Health:
-    """The process is up."""
-    return Health(status="ok")
+TAGS = [
+    {"name": "generation", "description": "Patterns from a prompt, sketches and body measurements"},
+    {"name": "patterns", "description": "Validation and the pattern auto-encoder (pattern <-> latent)"},
+    {"name": "models", "description": "The loaded models"},
+    {"name": "health", "description": "Liveness, readiness and Prometheus metrics"},
+    {"name": "demo", "description": "A demo page"},
+]
 
 
-@app.get("/readyz", response_model=Health, tags=["health"], responses={503: {"model": Health}})
-def readyz():
-    """Ready to serve generation: not until trained models are installed under service/models/."""
-    return JSONResponse(status_code=503, content={"status": "no models installed"})
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """The application of one worker process, configured by `settings` (default: from the environment)."""
+    settings = settings or Settings.from_env()
+    configure_logging(settings.log_level)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI):
+        app.state.models = load_models(settings)
+        app.state.admission = Admission(settings.max_concurrency, settings.queue_size, settings.retry_after_s)
+        try:
+            yield
+        finally:
+            app.state.admission.close()
+
+    app = FastAPI(
+        title="SewingLDM-serve",
+        version="0.1.0",
+        description=DESCRIPTION,
+        openapi_tags=TAGS,
+        lifespan=lifespan,
+        separate_input_output_schemas=False,
+    )
+    app.state.settings = settings
+    app.state.metrics = Metrics()
+    install_error_handlers(app)
+    for module in (generate, patterns, models, health, demo):
+        # Limited per route, inside DeclaredBodySizeMiddleware, so that every 413 is the JSON ErrorResponse.
+        app.include_router(module.router, max_body_size=MAX_BODY_BYTES)
+    if settings.cors_origins:
+        app.add_middleware(
+            CORSMiddleware,
+            allow_origins=list(settings.cors_origins),
+            allow_methods=["GET", "POST"],
+            allow_headers=["Content-Type", "X-API-Key", "X-Request-ID"],
+            expose_headers=["X-Seed", "X-Request-ID", "Retry-After"],
+        )
+    app.add_middleware(DeclaredBodySizeMiddleware)
+    app.add_middleware(RequestContextMiddleware, metrics=app.state.metrics)  # added last: outermost
+    include_body_schemas(app, [GenerateFormRequest, GenerateJSONRequest])
+    return app
 
 
-@app.post("/validate", response_model=ValidationReport, tags=["patterns"])
-def validate(specification: dict[str, Any] = Body(..., description="A GarmentCode *_specification.json document")) -> ValidationReport:
-    """Check a pattern: every problem with where it is and what is wrong."""
-    _, problems = validate_document(specification)
-    return ValidationReport(valid=not problems, problems=[ProblemOut(where=p.where, what=p.what) for p in problems])
+app = create_app()

@@ -116,6 +116,12 @@ def cmd_reconstruct(args) -> int:
     return 0 if written == len(files) else 1
 
 
+def cmd_serve(args) -> int:
+    from .api.server import main as serve  # FastAPI and uvicorn load only for this command
+
+    return serve()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sewingldm", description="SewingLDM sewing-pattern tools")
     commands = parser.add_subparsers(dest="command", required=True)
@@ -142,6 +148,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.add_argument("--model-dir", default=None, help="a folder with manifest.json (default: the installed models)")
     p.set_defaults(run=cmd_reconstruct)
+
+    p = commands.add_parser("serve", help="serve the HTTP API (HOST, PORT, WORKERS, MAX_CONCURRENCY, ORT_THREADS from the environment)")
+    p.set_defaults(run=cmd_serve)
 
     for entry in entry_points(group="sewingldm.commands"):
         entry.load()(commands)  # each plugin adds its own subcommands

@@ -57,4 +57,6 @@ def session_options(threads: int | None = None):
     options.intra_op_num_threads = max(1, min(int(os.environ.get("ORT_THREADS", threads or cores)), cores))
     options.inter_op_num_threads = 1
     options.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
+    # Idle intra-op threads would spin on the shared cores between calls and slow every other request.
+    options.add_session_config_entry("session.intra_op.allow_spinning", "0")
     return options

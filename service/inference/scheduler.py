@@ -1,6 +1,6 @@
 """The diffusion schedule and the DDIM sampler step: pure numpy arithmetic over timesteps (diffusers style).
 
-Training (model_export, torch) and sampling (here, numpy) use these same arrays, so that a model trained on
+Training (torch) and sampling (here, numpy) use these same arrays, so that a model trained on
 `alphas_cumprod` is sampled with exactly it. The model predicts v = sqrt(a) * eps - sqrt(1 - a) * x0
 (v-prediction, Salimans & Ho 2022), which keeps few-step DDIM sampling well-conditioned at both ends.
 """

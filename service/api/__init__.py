@@ -1,0 +1,1 @@
+"""The HTTP layer: request and response models, dependencies, error handlers, routes. `service.app` assembles it."""

@@ -1,0 +1,57 @@
+"""How a route returns patterns: specification JSON (the default) or a rendered picture of one pattern."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated, Literal
+
+from fastapi import Query
+from fastapi.responses import JSONResponse, Response
+
+from ..pattern.render import render_png, render_svg
+from ..pattern.spec import Specification, specification_to_dict
+
+Format = Literal["json", "svg", "png"]
+View = Literal["flat", "front", "back"]
+
+PATTERN_MEDIA_TYPES = {"json": "application/json", "svg": "image/svg+xml", "png": "image/png"}
+
+PREVIEW_CONTENT = {
+    "image/svg+xml": {"schema": {"type": "string"}},
+    "image/png": {"schema": {"type": "string", "format": "binary"}},
+}
+
+
+@dataclass(frozen=True)
+class PreviewOptions:
+    format: Format
+    view: View
+
+
+def preview_options(
+    format: Annotated[Format, Query(description="json: the specification; svg or png: a picture of the pattern")] = "json",
+    view: Annotated[View, Query(description="picture only: panels laid out flat, or placed on the body from the front or back")] = "flat",
+) -> PreviewOptions:
+    return PreviewOptions(format, view)
+
+
+def render(spec: Specification, preview: PreviewOptions) -> bytes:
+    """The picture of a pattern (CPU work: run it in a model slot)."""
+    if preview.format == "svg":
+        return render_svg(spec, preview.view).encode("utf-8")
+    return render_png(spec, preview.view)
+
+
+def pattern_response(content: dict | bytes, preview: PreviewOptions, headers: dict[str, str] | None = None) -> Response:
+    if preview.format == "json":
+        return JSONResponse(content, headers=headers)
+    return Response(content, media_type=PATTERN_MEDIA_TYPES[preview.format], headers=headers)
+
+
+def pattern_content(specs: list[Specification], preview: PreviewOptions) -> dict | bytes:
+    """One pattern's JSON or picture, or {"samples": [...]} for several (pictures are of one pattern only)."""
+    if preview.format != "json":
+        return render(specs[0], preview)
+    if len(specs) == 1:
+        return specification_to_dict(specs[0])
+    return {"samples": [specification_to_dict(spec) for spec in specs]}

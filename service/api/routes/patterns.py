@@ -1,0 +1,77 @@
+"""Patterns and the auto-encoder: validate a pattern, encode it to its latent, decode a latent to a pattern."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import numpy as np
+from fastapi import APIRouter, Body, Depends
+from fastapi.responses import Response
+
+from ...inference.autoencoder import LatentShapeError, PatternAutoEncoderRuntime
+from ...pattern.panel_slots import PanelNameError
+from ...pattern.representation import RepresentationError
+from ...pattern.spec import Specification
+from ...pattern.validation import Problem, validate_document, validate_specification
+from ..dependencies import AdmissionControl, Autoencoder, Deadline, require_api_key
+from ..errors import PatternInvalid, error_responses
+from ..previews import PREVIEW_CONTENT, PreviewOptions, pattern_content, pattern_response, preview_options
+from ..schemas import DecodeRequest, EncodeResponse, ModelRef, ProblemOut, ValidationReport
+
+router = APIRouter(tags=["patterns"], dependencies=[Depends(require_api_key)])
+
+SPECIFICATION_BODY = Body(description="A GarmentCode specification: what a *_specification.json file holds")
+
+
+@router.post("/validate", response_model=ValidationReport, responses=error_responses(401, 413, 422, 503, 504))
+async def validate(specification: Annotated[dict[str, Any], SPECIFICATION_BODY],
+                   admission: AdmissionControl, deadline: Deadline) -> ValidationReport:
+    """Check a pattern: every problem with where it is and what is wrong."""
+    _, problems = await admission.run(deadline, validate_document, specification)
+    return ValidationReport(valid=not problems, problems=[ProblemOut(where=p.where, what=p.what) for p in problems])
+
+
+@router.post("/encode", response_model=EncodeResponse, responses=error_responses(401, 413, 422, 503, 504))
+async def encode(specification: Annotated[Specification, SPECIFICATION_BODY], autoencoder: Autoencoder,
+                 admission: AdmissionControl, deadline: Deadline) -> EncodeResponse:
+    """A valid pattern -> its latent codes under the auto-encoder (an invalid one: 422 with its problems)."""
+    latent = await admission.run(deadline, encode_specification, autoencoder, specification)  # (T, d)
+    return EncodeResponse(latent=latent.tolist(), shape=latent.shape,
+                          model=ModelRef(name=autoencoder.name, version=autoencoder.version))
+
+
+@router.post(
+    "/decode",
+    response_model=Specification,
+    responses={200: {"description": "The decoded pattern: specification JSON, or its picture (format=svg|png)",
+                     "content": PREVIEW_CONTENT},
+               **error_responses(401, 413, 422, 503, 504)},
+)
+async def decode(body: DecodeRequest, preview: Annotated[PreviewOptions, Depends(preview_options)],
+                 autoencoder: Autoencoder, admission: AdmissionControl, deadline: Deadline) -> Response:
+    """A latent -> a repaired, valid pattern; a pattern still invalid after repair is never returned (422, its problems)."""
+    content = await admission.run(deadline, decode_latent, autoencoder, body.latent, preview)
+    return pattern_response(content, preview)
+
+
+def encode_specification(autoencoder: PatternAutoEncoderRuntime, spec: Specification) -> np.ndarray:
+    problems = validate_specification(spec)
+    if problems:
+        raise PatternInvalid("the pattern is invalid", problems)
+    try:
+        return autoencoder.encode_latent(spec)  # (T, d)
+    except (RepresentationError, PanelNameError) as error:  # valid, but outside what the representation holds
+        raise PatternInvalid("the pattern is valid but the auto-encoder cannot represent it",
+                             [Problem("pattern.panels", str(error))]) from None
+
+
+def decode_latent(autoencoder: PatternAutoEncoderRuntime, latent: list[list[float]], preview: PreviewOptions):
+    tokens, dims = autoencoder.latent_shape
+    lengths = sorted({len(row) for row in latent})
+    if len(latent) != tokens or lengths != [dims]:
+        raise LatentShapeError(f"latent must have shape [{tokens}, {dims}], not {len(latent)} rows of {lengths or [0]} values")
+    decoded = autoencoder.decode_latent(latent)
+    if not decoded.valid:
+        raise PatternInvalid("the decoded pattern is not valid even after repair, so no pattern is returned",
+                             decoded.problems)
+    return pattern_content([decoded.specification], preview)
