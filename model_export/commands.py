@@ -21,7 +21,8 @@ def cmd_dataset_build(args) -> int:
     index = build_dataset(args.src, args.out, seed=args.seed, limit=args.limit)
     print(
         f"dataset build: {len(index['ids'])} samples ({sum(index['validation'])} validation), {len(index['skipped'])} skipped, "
-        f"{index['seconds']:.1f} s = {index['samples_per_second']:.1f} samples/s on one core, into {args.out}"
+        f"{index['seconds']:.1f} s wall = {index['samples_per_second']:.1f} samples/s; {index['cpu_seconds']:.1f} CPU s = "
+        f"{index['samples_per_cpu_second']:.1f} samples per CPU second (one process, one core); into {args.out}"
     )
     return 0
 

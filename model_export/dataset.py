@@ -88,7 +88,7 @@ def build_dataset(src: str | Path, out: str | Path, seed: int = 0, limit: int = 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows, kept, skipped = [], [], []
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     for sample in tqdm(samples, desc="dataset build", unit="sample"):
         try:
             rows.append(build_sample(sample, seed, variants))
@@ -96,6 +96,7 @@ def build_dataset(src: str | Path, out: str | Path, seed: int = 0, limit: int = 
         except (SpecificationError, RepresentationError) as error:
             skipped.append({"id": sample.sample_id, "reason": str(error)})
     seconds = time.perf_counter() - start
+    cpu_seconds = time.process_time() - cpu_start  # this process's CPU time: the per-core rate even on a busy machine
     np.savez_compressed(out / "tensors.npz", edge_features=np.stack([r["edge_features"] for r in rows]))
     np.savez_compressed(out / "sketches.npz", sketches=np.stack([r["sketches"] for r in rows]))
     np.savez_compressed(out / "body.npz", body=np.stack([r["body"] for r in rows]), measurements=np.stack([r["measurements"] for r in rows]))
@@ -114,6 +115,8 @@ def build_dataset(src: str | Path, out: str | Path, seed: int = 0, limit: int = 
         "measurement_order": list(MEASUREMENT_ORDER),
         "seconds": round(seconds, 2),
         "samples_per_second": round(len(rows) / max(seconds, 1e-9), 1),
+        "cpu_seconds": round(cpu_seconds, 2),
+        "samples_per_cpu_second": round(len(rows) / max(cpu_seconds, 1e-9), 1),
     }
     (out / "index.json").write_text(json.dumps(index, indent=1) + "\n", encoding="utf-8")
     return index

@@ -120,7 +120,7 @@ class Attention(nn.Module):
         context = x if context is None else context
         h = self.heads
         q = self.q(x).reshape(b, n, h, d // h).transpose(1, 2)  # (B, h, N, d/h)
-        k, v = self.kv(context).reshape(b, context.shape[1], 2, h, d // h).permute(2, 0, 3, 1, 4)  # (B, h, L, d/h) each
+        k, v = self.kv(context).reshape(b, context.shape[1], 2, h, d // h).permute(2, 0, 3, 1, 4).unbind(0)  # (B, h, L, d/h) each
         bias = None if mask is None else mask[:, None, None, :]  # (B, 1, 1, L) True = attend
         out = F.scaled_dot_product_attention(q, k, v, attn_mask=bias)  # (B, h, N, d/h)
         return self.proj(out.transpose(1, 2).reshape(b, n, d))  # (B, N, D)

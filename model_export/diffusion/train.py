@@ -110,10 +110,11 @@ class Batches:
         return x_t, t, v, self.conditions(rows, self.rng)
 
 
-def learning_rate(step: int, cfg: TrainConfig) -> float:
+def learning_rate(step: int, cfg: TrainConfig, minutes: float = 0.0) -> float:
+    """Linear warmup, then cosine decay over whichever budget runs out first: steps or minutes."""
     if step < cfg.warmup_steps:
         return cfg.learning_rate * (step + 1) / cfg.warmup_steps
-    progress = min(1.0, (step - cfg.warmup_steps) / max(1, cfg.max_steps - cfg.warmup_steps))
+    progress = min(1.0, max((step - cfg.warmup_steps) / max(1, cfg.max_steps - cfg.warmup_steps), minutes / cfg.max_minutes))
     return cfg.min_learning_rate + 0.5 * (cfg.learning_rate - cfg.min_learning_rate) * (1 + math.cos(math.pi * progress))
 
 
@@ -166,13 +167,14 @@ def train(cfg: TrainConfig) -> dict:
         for p in model.step2_parameters():
             p.requires_grad_(True)
     optimizer = torch.optim.AdamW([p for p in params if p.requires_grad], lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
-    step, history = 0, {"step": [], "train_loss": [], "val_loss": []}
+    step, history, elapsed_before = 0, {"step": [], "train_loss": [], "val_loss": []}, 0.0
     ckpt_path = out_dir / "ckpt.pt"
     if ckpt_path.exists():
         ckpt = torch.load(ckpt_path, map_location="cpu", weights_only=False)
         model.load_state_dict(ckpt["model"])
         optimizer.load_state_dict(ckpt["optimizer"])
         step, history, latent_scale = ckpt["step"], ckpt["history"], ckpt["latent_scale"]
+        elapsed_before = ckpt.get("elapsed_s", 0.0)
         print(f"resumed from {ckpt_path} at step {step}")
 
     def save() -> None:
@@ -185,18 +187,20 @@ def train(cfg: TrainConfig) -> dict:
                 "model_config": model.cfg.to_dict(),
                 "history": history,
                 "latent_scale": latent_scale,
+                "elapsed_s": elapsed_before + time.time() - start,
                 "train_ids": [data.ids[i] for i in train_rows],
             },
             ckpt_path,
         )
 
-    batches = Batches(data, train_rows, cfg, latent_scale, cfg.seed + step)
     start, running = time.time(), []
+    batches = Batches(data, train_rows, cfg, latent_scale, cfg.seed + step)
     bar = tqdm(total=cfg.max_steps, initial=step, desc=f"diffusion step {cfg.step}", unit="it")
     model.train()
-    while step < cfg.max_steps and (time.time() - start) / 60 < cfg.max_minutes:
+    minutes = lambda: (elapsed_before + time.time() - start) / 60  # noqa: E731  (a resumed run keeps its clock)
+    while step < cfg.max_steps and minutes() < cfg.max_minutes:
         for group in optimizer.param_groups:
-            group["lr"] = learning_rate(step, cfg)
+            group["lr"] = learning_rate(step, cfg, minutes())
         x_t, t, v, conditions = batches.next()
         loss = ((model(x_t, t, **conditions) - v) ** 2).mean()
         optimizer.zero_grad(set_to_none=True)
@@ -222,9 +226,8 @@ def train(cfg: TrainConfig) -> dict:
     save()
     if cfg.plot_path:
         plot_history(history, cfg.plot_path, f"diffusion step {cfg.step}")
-    minutes = (time.time() - start) / 60
     print(
-        f"diffusion step {cfg.step}: {step} steps in {minutes:.1f} min, train v-loss {history['train_loss'][-1]:.4f}, "
+        f"diffusion step {cfg.step}: {step} steps in {minutes():.1f} min, train v-loss {history['train_loss'][-1]:.4f}, "
         f"val v-loss {history['val_loss'][-1]:.4f}, latent scale {latent_scale:.4f}, {len(train_rows)} train / {len(val_rows)} val"
     )
     return {"step": step, "history": history, "checkpoint": str(ckpt_path)}
