@@ -1,7 +1,12 @@
 import numpy as np
 
+from conftest import GARMENTCODEDATA, needs_shared_data
+from service.inference.autoencoder import PatternAutoEncoderRuntime
+from service.pattern import postprocess
 from service.pattern import representation as rep
 from service.pattern.postprocess import binarize, decode_and_validate, repair_edge_features
+from service.pattern.spec import parse_specification
+from service.pattern.validation import validate_specification
 
 
 def _noisy(spec, scale, seed=0):
@@ -54,3 +59,106 @@ def test_a_panel_of_two_edges_is_dropped_and_nothing_left_is_reported(skirt_spec
     features[24 * rep.MAX_EDGES : 24 * rep.MAX_EDGES + 2, rep.EDGE_MASK] = 1.0
     decoded = decode_and_validate(features)
     assert not decoded.valid and decoded.problems
+
+
+def _darted_front(skirt_document, vertices):
+    """The skirt document with its front replaced by an outline of straight edges through `vertices` (no stitches)."""
+    front = skirt_document["pattern"]["panels"]["skirt_front"]
+    front.update(vertices=vertices, edges=[{"endpoints": [k, (k + 1) % len(vertices)]} for k in range(len(vertices))])
+    skirt_document["pattern"]["stitches"] = []
+    return parse_specification(skirt_document)
+
+
+def _front_vertices(spec):
+    return np.asarray(spec.pattern.panels["skirt_front"].vertices)
+
+
+def test_a_dart_whose_tip_pokes_through_the_opposite_edge_is_pulled_back_inside(skirt_document):
+    # A V dart cut from the top edge, its tip 3 cm past the bottom edge: 1.6 cm^2 folded over.
+    vertices = [[0, 0], [20, 0], [20, 20], [14, 20], [10, -3.0], [6, 20], [0, 20]]
+    spec = _darted_front(skirt_document, vertices)
+    assert validate_specification(spec)
+    decoded = decode_and_validate(rep.encode_pattern(spec).edge_features)
+    assert decoded.valid, decoded.problems
+    assert any("edges 0 and 3 crossed" in r or "edges 0 and 4 crossed" in r for r in decoded.repairs), decoded.repairs
+    repaired = _front_vertices(decoded.specification)
+    assert 0 < repaired[4, 1] < 1.0  # the tip is back inside, just past the bottom edge
+    others = [0, 1, 2, 3, 5, 6]
+    np.testing.assert_allclose(repaired[others], np.asarray(vertices, dtype=float)[others], atol=1e-9)
+
+
+def test_a_dart_whose_legs_cross_at_the_base_gets_its_base_untangled(skirt_document):
+    # The dart's second leg ends right of where its first leg starts, so the rest of the top edge crosses the first leg.
+    vertices = [[0, 0], [20, 0], [20, 20], [11, 20], [10, 10], [12.5, 19], [0, 20]]
+    spec = _darted_front(skirt_document, vertices)
+    assert validate_specification(spec)
+    decoded = decode_and_validate(rep.encode_pattern(spec).edge_features)
+    assert decoded.valid, decoded.problems
+    repaired = _front_vertices(decoded.specification)
+    assert len(repaired) == 7 and repaired[4, 1] < 12  # still a dart about as deep, no edge removed
+    assert np.abs(repaired - np.asarray(vertices)).max() < 4.0
+
+
+def test_untangling_is_deterministic(skirt_document):
+    spec = _darted_front(skirt_document, [[0, 0], [20, 0], [20, 20], [11, 20], [10, 10], [12.5, 19], [0, 20]])
+    features = rep.encode_pattern(spec).edge_features
+    first, second = [], []
+    np.testing.assert_array_equal(repair_edge_features(features, first), repair_edge_features(features, second))
+    assert first == second and first
+
+
+def test_an_outline_that_no_small_move_untangles_is_drawn_toward_a_convex_loop(skirt_document, monkeypatch):
+    monkeypatch.setattr(postprocess, "MAX_UNTANGLE_MOVES", 0)
+    spec = _darted_front(skirt_document, [[0, 0], [20, 0], [20, 20], [14, 20], [10, -3.0], [6, 20], [0, 20]])
+    decoded = decode_and_validate(rep.encode_pattern(spec).edge_features)
+    assert decoded.valid, decoded.problems
+    assert any("convex loop" in r for r in decoded.repairs)
+    assert len(decoded.specification.pattern.panels["skirt_front"].edges) == 7
+
+
+def test_an_arc_bulging_across_the_opposite_edge_is_pulled_toward_its_chord_not_straightened(skirt_document):
+    top = skirt_document["pattern"]["panels"]["skirt_front"]["edges"][2]
+    top["curvature"]["params"] = [[0.5, 2.5]]  # the top curve sags 5 cm below the bottom edge
+    spec = parse_specification(skirt_document)
+    assert validate_specification(spec)
+    decoded = decode_and_validate(rep.encode_pattern(spec).edge_features)
+    assert decoded.valid, decoded.problems
+    curvature = decoded.specification.pattern.panels["skirt_front"].edges[2].curvature
+    assert curvature.type == "quadratic" and 1.5 < curvature.params[0][1] < 2.0
+    assert any("pulled edge 2 toward its chord" in r for r in decoded.repairs)
+
+
+def test_repair_leaves_an_already_valid_pattern_as_it_is(skirt_spec):
+    features = rep.encode_pattern(skirt_spec).edge_features
+    repairs = []
+    repaired = repair_edge_features(features, repairs)
+    assert repairs == []
+    np.testing.assert_allclose(repaired, features, rtol=0, atol=1e-12)
+
+
+# The two shared samples whose skirt_front darts poke a few mm past a curve (0.125 and 0.016 cm^2 folded over):
+# their outlines cross, and validation tolerates it.
+TOLERATED_FOLD_SAMPLES = ("rand_4ZBU17U56F", "rand_GF6CJS3DUN")
+
+
+@needs_shared_data
+def test_repair_leaves_real_patterns_and_their_tolerated_folds_as_they_are(shared_specs):
+    tolerated = [spec for path, spec in shared_specs if path.parent.name in TOLERATED_FOLD_SAMPLES]
+    assert len(tolerated) == 2
+    for spec in tolerated + [spec for _, spec in shared_specs[:20]]:
+        features = rep.encode_pattern(spec).edge_features
+        repairs = []
+        repaired = repair_edge_features(features, repairs)
+        assert repairs == []
+        np.testing.assert_allclose(repaired, features, rtol=0, atol=1e-9)
+
+
+@needs_shared_data
+def test_every_reconstructed_validation_pattern_is_valid_after_repair():
+    from model_export.ae.evaluate import evaluate_autoencoder
+    from model_export.data import find_samples, split_samples
+
+    _, validation = split_samples(find_samples(GARMENTCODEDATA))
+    result = evaluate_autoencoder(PatternAutoEncoderRuntime(), validation)
+    assert result["metrics"]["patterns"] == len(validation) == 268
+    assert result["failures"] == []

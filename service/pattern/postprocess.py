@@ -2,21 +2,24 @@
 
 A decoder predicts every edge row independently, so its output is only approximately a pattern:
 loops do not quite close, a panel's edges disagree slightly on its placement, an arc's radius can be
-shorter than half its chord, a stitched edge can lack a partner. `repair_edge_features` fixes these
-in the tensor (raw units), and `decode_and_validate` decodes the result and validates it; whatever
-stays invalid is reported, never returned as if fine.
+shorter than half its chord, a stitched edge can lack a partner, and a few cm of error can fold an
+outline over itself (a dart leg across the waistline). `repair_edge_features` fixes these in the
+tensor (raw units), and `decode_and_validate` decodes the result and validates it; whatever stays
+invalid is reported, never returned as if fine.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
-from . import curves
+from . import curves, geometry
 from . import representation as rep
-from .spec import Specification
-from .validation import Problem, validate_specification
+from .placement import quaternion_to_matrix
+from .spec import Panel, Specification
+from .validation import MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections, validate_specification
 
 MAX_STITCH_TAG_DISTANCE_CM = 6.0  # two stitched edges further apart than this are not one stitch
 
@@ -43,7 +46,7 @@ def binarize(edge_features: np.ndarray) -> np.ndarray:
 
 def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = None) -> np.ndarray:
     """(R, 29) raw features with -1/+1 flags -> the same pattern with closed loops, one placement per panel,
-    feasible arcs and mutually paired stitches."""
+    feasible arcs, outlines that do not fold over themselves and mutually paired stitches."""
     repairs = repairs if repairs is not None else []
     max_edges = edge_features.shape[0] // rep.NUM_SLOTS
     f = np.array(edge_features, dtype=np.float64, copy=True).reshape(rep.NUM_SLOTS, max_edges, rep.NUM_FEATURES)
@@ -71,13 +74,256 @@ def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = 
             rows[:, rep.EDGE_VECTOR] = vectors - gap[None, :] * (lengths / lengths.sum())[:, None]
         circle = rep.edge_type_masks(rows)[curves.CIRCLE]
         half_chord = np.linalg.norm(rows[:, rep.EDGE_VECTOR], axis=1) / 2
-        too_short = circle & (rows[:, rep.CIRCLE_RADIUS] < half_chord * (1 + 1e-6))
+        too_short = circle & (rows[:, rep.CIRCLE_RADIUS] < half_chord)  # a semicircle's exact radius is fine
         if too_short.any():
             rows[too_short, rep.CIRCLE_RADIUS] = half_chord[too_short] * (1 + 1e-6)
             repairs.append(f"slot {slot}: lengthened {int(too_short.sum())} arc radii to half their chord")
+        f[slot, :count] = untangle_outline(rows, repairs, f"slot {slot}")
     f = f.reshape(-1, rep.NUM_FEATURES)
     _pair_stitches(f, repairs)
     return f
+
+
+# --- Untangling a self-intersecting outline ---------------------------------------------------------------
+#
+# A decoder's few-cm error can fold an outline over itself: a dart leg crosses the waistline, an arc
+# bulges past its neighbour, the two arcs of a skirt band cross. Only an outline that validation rejects
+# is touched, and the outline checked is the validator's own (the panel that `decode_pattern` writes,
+# sampled by `geometry`). For each pair of crossing edges there are a few one-parameter moves: pull a
+# curve toward its chord, push an end of one edge across the other edge's line, pull a straight edge's
+# end back before the crossing, shrink the corner (a dart) at an end toward its neighbours' midpoint, or
+# straighten the shorter stretch of loop between the two edges. Each step takes the move that leaves fewer
+# crossing outline segments at the least displacement (bisected, plus a margin), until none cross. A loop
+# that no such move untangles is drawn toward a convex one, the last resort. No move adds or removes an
+# edge, so stitches and labels keep their edges.
+
+UNTANGLE_MARGIN_CM = 0.5  # a move goes this much further than the least that removes its crossing
+MIN_REPAIRED_EDGE_CM = 0.1  # no move shortens an edge below this
+MOVE_BISECTIONS = 5  # halvings of a move's size when searching for the least that removes a crossing
+CONVEX_FACTORS = (0.25, 0.5, 0.75, 1.0)  # shares of the way to a convex loop, the last resort
+MAX_UNTANGLE_MOVES = 64
+MIN_MOVE_CM = 1e-6  # a candidate move smaller than this is none
+
+
+@dataclass(frozen=True)
+class _Outline:
+    """One slot's rows with the outline that validation samples from them (first vertex at the origin)."""
+
+    rows: np.ndarray  # (N, 29)
+    vertices: np.ndarray  # (N, 2) cm
+    polylines: list[np.ndarray]  # per edge, (2, 2) straight or (CURVE_SAMPLES + 1, 2) curved, cm
+    points: np.ndarray  # (M, 2) the closed outline, cm
+    owner: np.ndarray  # (M,) the edge of each outline segment
+    crossings: list[tuple[int, int]]  # pairs of crossing outline segments
+
+    @classmethod
+    def of(cls, rows: np.ndarray) -> "_Outline":
+        n = len(rows)
+        vertices = np.concatenate([np.zeros((1, 2)), np.cumsum(rows[:-1, rep.EDGE_VECTOR], axis=0)])  # as decode_pattern
+        panel = Panel(translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0), vertices=vertices.tolist(),
+                      edges=[rep._edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())])
+        polylines = geometry.edge_polylines(panel)
+        points = np.concatenate([p[:-1] for p in polylines])
+        owner = np.repeat(np.arange(n), [len(p) - 1 for p in polylines])
+        return cls(rows, vertices, polylines, points, owner, self_intersections(points))
+
+    def folds(self) -> bool:
+        """Whether validation rejects this outline as self-intersecting."""
+        return bool(self.crossings) and fold_area(self.points) > MAX_FOLD_AREA_CM2
+
+
+@dataclass(frozen=True)
+class _Move:
+    """A one-parameter change of a panel's rows: `rows(t)` for t in (0, 1] moves the outline by up to t * reach cm."""
+
+    reach: float
+    what: str
+    rows: Callable[[float], np.ndarray | None]  # None where the move would shorten an edge too much
+
+
+def _segment_crossing(p: np.ndarray, p2: np.ndarray, q: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """The point (2,) where segments p-p2 and q-q2 cross (they are known to cross)."""
+    r, s = p2 - p, q2 - q
+    return p + r * (float(s @ curves.left_normal(q - p)) / float(s @ curves.left_normal(r)))  # 2D cross products
+
+
+def _bulge(polyline: np.ndarray) -> float:
+    """Largest distance (cm) of an edge's points from its chord."""
+    chord = polyline[-1] - polyline[0]
+    return float(np.abs((polyline - polyline[0]) @ curves.left_normal(chord)).max() / np.hypot(*chord))
+
+
+def _with_vertices(rows: np.ndarray, vertices: np.ndarray) -> np.ndarray | None:
+    """Rows whose loop runs through `vertices` (N, 2): arcs keep their shape (radius scaled with the chord),
+    and a moved first vertex moves the translation so that the other vertices stay where they were in 3D.
+    None when an edge would get shorter than MIN_REPAIRED_EDGE_CM."""
+    vectors = np.roll(vertices, -1, axis=0) - vertices  # (N, 2)
+    old, new = np.linalg.norm(rows[:, rep.EDGE_VECTOR], axis=1), np.linalg.norm(vectors, axis=1)  # (N,)
+    if np.any((new < MIN_REPAIRED_EDGE_CM) & (new < old)):
+        return None
+    out = rows.copy()
+    circle = rep.edge_type_masks(rows)[curves.CIRCLE] & (old > 0)
+    out[circle, rep.CIRCLE_RADIUS] *= new[circle] / old[circle]
+    out[:, rep.EDGE_VECTOR] = vectors
+    out[:, rep.TRANSLATION] += quaternion_to_matrix(rows[0, rep.ROTATION])[:, :2] @ vertices[0]
+    return out
+
+
+def _straightened(rows: np.ndarray, edges) -> np.ndarray:
+    """Rows with the given edges made straight lines."""
+    out = rows.copy()
+    out[edges, rep.QUADRATIC_CONTROL], out[edges, rep.CUBIC_CONTROLS], out[edges, rep.CIRCLE_RADIUS] = 0.0, 0.0, 0.0
+    out[edges, rep.CIRCLE_FLAGS] = -1.0
+    out[edges, rep.EDGE_TYPE] = rep.EDGE_TYPE_CODES[curves.STRAIGHT]
+    return out
+
+
+def _flattened(outline: _Outline, edge: int, kept: float) -> np.ndarray:
+    """Rows with one curve pulled toward its chord, keeping the share `kept` of its bulge (0: a straight edge)."""
+    if kept <= 0.0:
+        return _straightened(outline.rows, [edge])
+    out = outline.rows.copy()
+    row = out[edge]
+    if rep.edge_type_masks(row)[curves.CIRCLE]:
+        start, end = outline.vertices[edge], outline.vertices[(edge + 1) % len(out)]
+        large_arc, right = row[rep.CIRCLE_FLAGS] > 0
+        middle = curves.sample_edge(start, end, curves.CIRCLE, [row[rep.CIRCLE_RADIUS], large_arc, right], n=2)[1]
+        chord_middle = (start + end) / 2
+        radius, large_arc, right = curves.circle_from_points(start, end, chord_middle + kept * (middle - chord_middle))
+        row[rep.CIRCLE_RADIUS], row[rep.CIRCLE_FLAGS] = radius, [2.0 * large_arc - 1.0, 2.0 * right - 1.0]
+    else:  # a Bezier: each control's offset along the left normal, (t, s) -> (t, kept * s)
+        row[[3, 5, 7]] *= kept  # s of the quadratic control (column 3) and of the two cubic ones (5, 7)
+    return out
+
+
+def _vertex_move(outline: _Outline, indices: list[int], targets: np.ndarray, what: str) -> _Move:
+    """Moving the vertices `indices` toward `targets` (k, 2), all the way at t = 1."""
+    offsets = np.zeros_like(outline.vertices)  # (N, 2) cm
+    offsets[indices] = targets - outline.vertices[indices]
+    return _Move(float(np.linalg.norm(offsets, axis=1).max()), what,
+                 lambda t: _with_vertices(outline.rows, outline.vertices + t * offsets))
+
+
+def _crossing_edges(outline: _Outline) -> dict[tuple[int, int], np.ndarray]:
+    """Each pair of edges (a <= b) whose outline segments cross, with the point (2,) of their first crossing."""
+    points, m = outline.points, len(outline.points)
+    pairs: dict[tuple[int, int], np.ndarray] = {}
+    for i, j in outline.crossings:
+        pairs.setdefault((int(outline.owner[i]), int(outline.owner[j])),
+                         _segment_crossing(points[i], points[(i + 1) % m], points[j], points[(j + 1) % m]))
+    return pairs
+
+
+def _untangling_moves(outline: _Outline) -> list[_Move]:
+    """The candidate moves for each pair of crossing edges."""
+    n, vertices = len(outline.rows), outline.vertices
+    straight = rep.edge_type_masks(outline.rows)[curves.STRAIGHT]
+    moves = []
+    for (a, b), crossing in _crossing_edges(outline).items():
+        crossed = f"edge {a} crossed itself" if a == b else f"edges {a} and {b} crossed"
+        for edge in dict.fromkeys((a, b)):
+            if not straight[edge]:
+                moves.append(_Move(_bulge(outline.polylines[edge]), f"{crossed}: pulled edge {edge} toward its chord",
+                                   lambda t, edge=edge: _flattened(outline, edge, 1.0 - t)))
+        if a == b:
+            continue
+        for edge, other in ((a, b), (b, a)):
+            start, end = vertices[other], vertices[(other + 1) % n]
+            normal = curves.left_normal(end - start) / np.hypot(*(end - start))
+            for vertex, far in ((edge, (edge + 1) % n), ((edge + 1) % n, edge)):
+                v = vertices[vertex]
+                side = float((v - start) @ normal)  # signed distance (cm) to the other edge's chord line
+                moves.append(_vertex_move(outline, [vertex], v - 2 * side * normal,
+                                          f"{crossed}: pushed vertex {vertex} across edge {other}"))
+                if straight[edge]:
+                    moves.append(_vertex_move(outline, [vertex], (crossing + vertices[far]) / 2,
+                                              f"{crossed}: pulled vertex {vertex} back along edge {edge}"))
+                middle = (vertices[vertex - 1] + vertices[(vertex + 1) % n]) / 2
+                moves.append(_vertex_move(outline, [vertex], middle, f"{crossed}: shrank the corner (dart) at vertex {vertex}"))
+        # The shorter stretch of loop between the two edges, toward the line between its ends.
+        inner = [(a + k) % n for k in range(1, (b - a) % n + 1)]
+        outer = [(b + k) % n for k in range(1, (a - b) % n + 1)]
+        stretch = min(inner, outer, key=len)
+        starts = [stretch[0] - 1, *stretch]  # of the edges from the vertex before the stretch to the one after it
+        lengths = np.linalg.norm(vertices[[(k + 1) % n for k in starts]] - vertices[starts], axis=1)
+        along = np.cumsum(lengths)[:-1] / lengths.sum()  # (len(stretch),) share of the way along the stretch
+        first, last = vertices[stretch[0] - 1], vertices[(stretch[-1] + 1) % n]
+        moves.append(_vertex_move(outline, stretch, first + along[:, None] * (last - first),
+                                  f"{crossed}: straightened vertices {stretch[0]}-{stretch[-1]}"))
+    return [move for move in moves if move.reach > MIN_MOVE_CM]
+
+
+def _least_untangling_move(outline: _Outline) -> tuple[float, str, _Outline] | None:
+    """(displacement cm, description, the new outline) of the smallest move that leaves fewer crossings, if any."""
+    best: tuple[float, str, _Outline] | None = None
+    count = len(outline.crossings)
+
+    def fewer(t: float, move: _Move) -> _Outline | None:
+        rows = move.rows(t)
+        after = None if rows is None else _Outline.of(rows)
+        return after if after is not None and len(after.crossings) < count else None
+
+    for move in sorted(_untangling_moves(outline), key=lambda m: m.reach):  # stable: deterministic ties
+        high = 1.0 if best is None else min(1.0, best[0] / move.reach)
+        after = fewer(high, move)
+        if after is None:
+            continue
+        low = 0.0
+        for _ in range(MOVE_BISECTIONS):
+            middle = (low + high) / 2
+            trial = fewer(middle, move)
+            low, high, after = (low, middle, trial) if trial is not None else (middle, high, after)
+        margin = min(1.0, high + UNTANGLE_MARGIN_CM / move.reach)
+        trial = fewer(margin, move)
+        if trial is not None:
+            high, after = margin, trial
+        if best is None or high * move.reach < best[0]:
+            best = (high * move.reach, move.what, after)
+    return best
+
+
+def _convex_loop(vertices: np.ndarray) -> np.ndarray:
+    """The vertices (N, 2) moved, in order and spaced as along the loop, onto the ellipse of their bounding box."""
+    lengths = np.linalg.norm(np.roll(vertices, -1, axis=0) - vertices, axis=1)
+    along = np.concatenate([[0.0], np.cumsum(lengths[:-1])]) / lengths.sum()
+    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+    center, half = (lo + hi) / 2, np.maximum((hi - lo) / 2, 1.0)
+    first = (vertices[0] - center) / half
+    direction = 1.0 if geometry.polygon_area(vertices) >= 0 else -1.0
+    angles = np.arctan2(first[1], first[0]) + direction * 2 * np.pi * along
+    return center + half * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+
+
+def untangle_outline(rows: np.ndarray, repairs: list[str], where: str = "panel") -> np.ndarray:
+    """One panel's (N, 29) rows -> rows whose outline does not fold over, by the smallest moves that remove
+    crossings; the same array when validation accepts the outline as it is (a tolerated fold included)."""
+    outline = _Outline.of(rows)
+    if not outline.folds():
+        return rows
+    for _ in range(MAX_UNTANGLE_MOVES):
+        move = _least_untangling_move(outline)
+        if move is None:
+            break
+        displacement, what, outline = move
+        repairs.append(f"{where}: {what} ({displacement:.2g} cm)")
+        if not outline.crossings:
+            return outline.rows
+    if not outline.folds():
+        return outline.rows
+    # The last resort: toward a convex loop, which with straight edges cannot cross itself.
+    vertices, target = outline.vertices, _convex_loop(outline.vertices)
+    for factor in CONVEX_FACTORS:
+        candidate = _with_vertices(outline.rows, vertices + factor * (target - vertices))
+        if candidate is None:
+            continue
+        for straight in (False, True):
+            if straight:
+                candidate = _straightened(candidate, np.arange(len(candidate)))
+            if not _Outline.of(candidate).folds():
+                repairs.append(f"{where}: no small move untangled its outline; drew it {factor:.0%} of the way "
+                               f"to a convex loop{' with straight edges' if straight else ''}")
+                return candidate
+    return outline.rows
 
 
 def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
