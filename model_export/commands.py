@@ -11,8 +11,11 @@ def cmd_train(args) -> int:
     else:
         from model_export.diffusion.train import TrainConfig, train
 
-    train(TrainConfig.from_file(args.config))
-    return 0
+    cfg = TrainConfig.from_file(args.config)
+    if args.threads:
+        cfg.threads = args.threads
+    result = train(cfg)
+    return 3 if isinstance(result, dict) and result.get("stopped") else 0
 
 
 def cmd_dataset_build(args) -> int:
@@ -117,6 +120,7 @@ def register(commands) -> None:
     p = commands.add_parser("train", help="train a model (torch)")
     p.add_argument("model", choices=["ae", "diffusion"])
     p.add_argument("--config", required=True)
+    p.add_argument("--threads", type=int, default=0, help="torch threads (overrides the config)")
     p.set_defaults(run=cmd_train)
 
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")

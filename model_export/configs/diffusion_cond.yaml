@@ -12,9 +12,9 @@ batch_size: 128
 learning_rate: 0.0002
 min_learning_rate: 0.00001
 warmup_steps: 100
-max_steps: 1200
-max_minutes: 30
-eval_interval: 200
+max_steps: 600
+max_minutes: 20
+eval_interval: 100
 sketch_drop: 0.25
 threads: 2
 seed: 0

@@ -13,7 +13,7 @@ min_learning_rate: 0.00001
 warmup_steps: 200
 max_steps: 2400
 max_minutes: 55
-eval_interval: 200
+eval_interval: 100
 text_drop: 0.1
 threads: 2
 seed: 0

@@ -12,6 +12,7 @@ layers of self- and cross-attention in every block; text and sketch are each dro
 from __future__ import annotations
 
 import math
+import signal
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -83,7 +84,8 @@ class Batches:
             dropped = rng.random(b) < text_p
             text[dropped] = d.null_text.astype(np.float32)
             mask[dropped] = d.null_mask
-        out = {"text": torch.from_numpy(text), "text_mask": torch.from_numpy(mask)}
+        length = max(1, int(mask.any(axis=0).nonzero()[0].max()) + 1)  # drop the padding no caption in the batch uses
+        out = {"text": torch.from_numpy(text[:, :length]), "text_mask": torch.from_numpy(mask[:, :length])}
         if self.cfg.step == 2:
             variant = rng.integers(0, d.sketches.shape[2], b)
             sketch = d.sketches[rows, :, variant].astype(np.float32) / 255.0  # (B, 2, S, S)
@@ -198,7 +200,10 @@ def train(cfg: TrainConfig) -> dict:
     bar = tqdm(total=cfg.max_steps, initial=step, desc=f"diffusion step {cfg.step}", unit="it")
     model.train()
     minutes = lambda: (elapsed_before + time.time() - start) / 60  # noqa: E731  (a resumed run keeps its clock)
-    while step < cfg.max_steps and minutes() < cfg.max_minutes:
+    stop = []
+    # SIGTERM (kill, a scheduler's preemption) ends the run after the current step, with a checkpoint.
+    previous_handler = signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
+    while step < cfg.max_steps and minutes() < cfg.max_minutes and not stop:
         for group in optimizer.param_groups:
             group["lr"] = learning_rate(step, cfg, minutes())
         x_t, t, v, conditions = batches.next()
@@ -219,6 +224,11 @@ def train(cfg: TrainConfig) -> dict:
             bar.set_postfix(train=f"{history['train_loss'][-1]:.4f}", val=f"{val:.4f}")
             save()
     bar.close()
+    signal.signal(signal.SIGTERM, previous_handler)
+    if stop:
+        save()
+        print(f"diffusion step {cfg.step}: stopped by SIGTERM at step {step}; checkpoint {ckpt_path} (rerun to resume)")
+        return {"step": step, "history": history, "checkpoint": str(ckpt_path), "stopped": True}
     if not history["step"] or history["step"][-1] != step:
         history["step"].append(step)
         history["train_loss"].append(float(np.mean(running)) if running else float("nan"))
