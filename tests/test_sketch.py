@@ -70,3 +70,18 @@ def test_a_jpeg_round_trip_keeps_the_drawing(skirt_spec):
     x = preprocess_sketch(Image.open(io.BytesIO(buffer.getvalue())))
     clean = preprocess_sketch(draw_sketch(skirt_spec, "front"))
     assert ((x > 0.5) & (clean > 0.5)).sum() / (clean > 0.5).sum() > 0.7
+
+
+@pytest.mark.parametrize("size", [1, 3, 4, 7])
+def test_the_numpy_dilation_is_the_square_max_filter(size):
+    from PIL import ImageFilter
+
+    from service.conditions.sketch import max_filter
+
+    rng = np.random.default_rng(size)
+    image = (rng.random((23, 31)) > 0.93).astype(np.uint8) * rng.integers(1, 255, (23, 31)).astype(np.uint8)
+    ours = max_filter(image, size)
+    if size % 2:  # Pillow's MaxFilter takes odd sizes only
+        theirs = np.asarray(Image.fromarray(image, "L").filter(ImageFilter.MaxFilter(size)))
+        np.testing.assert_array_equal(ours, theirs)
+    assert ours.shape == image.shape and (ours >= image).all()

@@ -137,7 +137,7 @@ def _stroke(draw: ImageDraw.ImageDraw, pixels: np.ndarray, style: StrokeStyle, r
     closed = np.vstack([pixels, pixels[:1]])
     width = max(1, int(round(style.width_px)))
     if style.break_fraction <= 0.0:
-        draw.line([tuple(p) for p in closed], fill=255, width=width, joint="curve")
+        draw.line(closed.ravel().tolist(), fill=255, width=width, joint="curve")
         return
     keep = rng.random(len(closed) - 1) >= style.break_fraction
     run: list[tuple[float, float]] = []
@@ -179,13 +179,14 @@ def draw_outlines(
             outline = _wobble(outline, style.jitter_cm, rng)
         pixels = _to_pixels(outline, style, canvas_px)
         # Paper first: a nearer panel hides the strokes of the panels behind it.
-        draw.polygon([tuple(p) for p in pixels], fill=0)
+        draw.polygon(pixels.ravel().tolist(), fill=0)
         _stroke(draw, pixels, style, rng)
         if style.double_offset_px > 0.0:
             offset = rng.normal(0.0, style.double_offset_px, 2)
             _stroke(draw, pixels + offset, style, rng)
     if style.closing_px:
-        ink = ink.filter(ImageFilter.MaxFilter(style.closing_px)).filter(ImageFilter.MinFilter(style.closing_px))
+        closed = -max_filter(-max_filter(np.asarray(ink, dtype=np.int16), style.closing_px), style.closing_px)
+        ink = Image.fromarray(closed.astype(np.uint8), "L")
     if style.blur_px > 0.0:
         ink = ink.filter(ImageFilter.GaussianBlur(style.blur_px))
     if style.ink_level < 1.0 or style.paper_level > 0.0:
@@ -208,6 +209,21 @@ def draw_outlines(
 # ----------------------------------------------------------------------------------------------------------
 # The one preprocessing step, for training drawings and uploads alike
 # ----------------------------------------------------------------------------------------------------------
+
+def max_filter(image: np.ndarray, size: int) -> np.ndarray:
+    """Grey dilation of a 2D array by a size x size square (edges padded by repetition), separably in numpy:
+    an order of magnitude faster than Pillow's rank filter for the small kernels drawings need."""
+    before, after = (size - 1) // 2, size // 2
+    out = image
+    for axis in (0, 1):
+        padded = np.pad(out, [(before, after) if a == axis else (0, 0) for a in (0, 1)], mode="edge")
+        n = out.shape[axis]
+        result = np.take(padded, np.arange(n), axis=axis)
+        for k in range(1, size):
+            result = np.maximum(result, np.take(padded, np.arange(k, k + n), axis=axis))
+        out = result
+    return out
+
 
 def _percentile_u8(values: np.ndarray, q: float) -> float:
     """The q-th percentile (0..100) of uint8 values, from their histogram (much cheaper than a sort)."""
@@ -268,7 +284,7 @@ def preprocess_sketch(image: Image.Image, size: int = SKETCH_SIZE) -> np.ndarray
     if factor > 2.0:
         # Keep about a 1.5 px stroke after the reduction: dilate by the reduction factor first.
         kernel = int(factor * 0.75) * 2 + 1
-        picture = picture.filter(ImageFilter.MaxFilter(min(kernel, 15)))
+        picture = Image.fromarray(max_filter(np.asarray(picture), min(kernel, 15)), "L")
     picture = picture.resize((size, size), Image.Resampling.BOX if factor > 1.0 else Image.Resampling.BILINEAR)
     out = np.asarray(picture)  # (size, size) uint8
     inked = out[out > 0]
