@@ -1,5 +1,7 @@
 import math
 
+import numpy as np
+
 import pytest
 
 from conftest import needs_shared_data
@@ -72,3 +74,27 @@ def test_a_tiny_dart_fold_like_garmentcodes_own_is_tolerated(skirt_document):
     assert validate_document(skirt_document)[1] == []
     _front(skirt_document)["vertices"][4] = [10, -3.0]  # 3 cm past: 1.6 cm^2 folded, a real crossing
     assert any("intersects itself" in p.what for p in validate_document(skirt_document)[1])
+
+
+def _fold_area_by_winding_grid(points, cell=0.05):
+    """Reference reading of the fold area: winding numbers at the centres of a fine grid of cells."""
+    from service.pattern.geometry import polygon_area
+
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    xs, ys = np.arange(lo[0] + cell / 2, hi[0], cell), np.arange(lo[1] + cell / 2, hi[1], cell)
+    q = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    a, b = points, np.roll(points, -1, axis=0)
+    qx, qy = q[:, :1], q[:, 1:]
+    side = (b[:, 0] - a[:, 0]) * (qy - a[:, 1]) - (qx - a[:, 0]) * (b[:, 1] - a[:, 1])
+    w = (((a[:, 1] <= qy) & (b[:, 1] > qy)) & (side > 0)).sum(1) - (((a[:, 1] > qy) & (b[:, 1] <= qy)) & (side < 0)).sum(1)
+    orientation = 1 if polygon_area(points) > 0 else -1
+    return np.count_nonzero((w != 0) & (w != orientation)) * cell * cell
+
+
+@pytest.mark.parametrize("tip", [(10.0, -3.0), (10.0, -0.5), (4.0, -6.0)])
+def test_the_scanline_fold_area_agrees_with_a_winding_number_grid(tip):
+    from service.pattern.validation import fold_area
+
+    # A square whose top edge has a V notch; the notch tip pierces the bottom edge by a variable amount.
+    outline = np.array([[0, 0], [20, 0], [20, 20], [14, 20], list(tip), [6, 20], [0, 20]], dtype=float)
+    assert abs(fold_area(outline) - _fold_area_by_winding_grid(outline)) < 0.05 + 0.02 * _fold_area_by_winding_grid(outline)

@@ -243,8 +243,10 @@ def ink_map(image: Image.Image) -> np.ndarray:
     paper = float(np.median(border))
     if paper < 128.0:  # light strokes on a dark ground
         luminance, paper = 255 - luminance, 255.0 - paper
-    darkest = _percentile_u8(luminance, 0.5)
-    contrast = max(paper - darkest, 25.0)
+    # The darkest 1 in 2,000 pixels stands for full ink: a light pencil sketch on a big scan can cover well
+    # under 1% of it, and a higher percentile would land on the paper grain and blow it up into ink.
+    darkest = _percentile_u8(luminance, 0.05)
+    contrast = max(paper - darkest, 40.0)
     table = np.clip((paper - np.arange(256, dtype=np.float32)) / contrast, 0.0, 1.0)  # luminance -> ink
     table[table < INK_FLOOR] = 0.0
     return table[luminance]
