@@ -5,6 +5,17 @@ from __future__ import annotations
 import json
 
 
+def selected_samples(args) -> list:
+    """The samples of `--data` on the chosen `--split` side, the first `--limit` of them."""
+    from model_export.data import find_samples, split_samples
+
+    samples = find_samples(args.data)
+    if args.split != "all":
+        train, validation = split_samples(samples)
+        samples = validation if args.split == "validation" else train
+    return samples[: args.limit] if args.limit else samples
+
+
 def cmd_train(args) -> int:
     if args.model == "ae":
         from model_export.ae.train import TrainConfig, train
@@ -31,7 +42,6 @@ def cmd_dataset_build(args) -> int:
 
 
 def cmd_evaluate_generate(args) -> int:
-    from model_export.data import find_samples, split_samples
     from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics
     from service.inference.pipeline import PatternGenerator
 
@@ -40,12 +50,7 @@ def cmd_evaluate_generate(args) -> int:
     if unknown or not conditions:
         print(f"--conditions takes a comma-separated subset of {','.join(CONDITIONS)}, not {args.conditions!r}")
         return 2
-    samples = find_samples(args.data)
-    if args.split != "all":
-        train, validation = split_samples(samples)
-        samples = validation if args.split == "validation" else train
-    if args.limit:
-        samples = samples[: args.limit]
+    samples = selected_samples(args)
     generator = PatternGenerator(args.model_dir)
     result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
     print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}): "
@@ -92,15 +97,9 @@ def cmd_evaluate(args) -> int:
         return cmd_evaluate_generate(args)
     from model_export.ae.evaluate import evaluate_autoencoder, format_metrics
     from model_export.ae.export import write_metrics
-    from model_export.data import find_samples, split_samples
     from service.inference.autoencoder import PatternAutoEncoderRuntime
 
-    samples = find_samples(args.data)
-    if args.split != "all":
-        train, validation = split_samples(samples)
-        samples = validation if args.split == "validation" else train
-    if args.limit:
-        samples = samples[: args.limit]
+    samples = selected_samples(args)
     runtime = PatternAutoEncoderRuntime(args.model_dir)
     result = evaluate_autoencoder(runtime, samples)
     print(f"evaluate ae ({args.split} of {args.data}): " + format_metrics(result["metrics"]))

@@ -28,6 +28,15 @@ def load_yaml(path: Path) -> dict:
     return yaml.load(Path(path).read_text(encoding="utf-8"), Loader=_YAML_LOADER) or {}
 
 
+def config_from_file(cls, path: str | Path):
+    """A training-config dataclass from a YAML file of its field values; an unknown key is an error."""
+    values = load_yaml(Path(path))
+    unknown = set(values) - set(cls.__dataclass_fields__)
+    if unknown:
+        raise ValueError(f"unknown config keys: {sorted(unknown)}")
+    return cls(**values)
+
+
 _SCALARS = {"null": None, "~": None, "": None, "true": True, "false": False}
 
 

@@ -17,12 +17,11 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import yaml
 from tqdm import tqdm
 
 from model_export.ae.losses import autoencoder_losses
 from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder
-from model_export.data import encode_samples, find_samples, ids_hash, split_samples
+from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, split_samples
 from service.pattern import representation as rep
 from service.pattern.standardization import FeatureStatistics, compute_statistics, standardize
 
@@ -50,11 +49,7 @@ class TrainConfig:
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
-        values = yaml.safe_load(Path(path).read_text()) or {}
-        unknown = set(values) - set(cls.__dataclass_fields__)
-        if unknown:
-            raise ValueError(f"unknown config keys: {sorted(unknown)}")
-        return cls(**values)
+        return config_from_file(cls, path)
 
     def model_config(self) -> AutoEncoderConfig:
         cfg = CONFIGS[self.model]()

@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import yaml
 from tqdm import tqdm
 
+from model_export.data import config_from_file
 from model_export.diffusion.data import DiffusionData, prepare_diffusion_data
 from model_export.diffusion.model import CONFIGS, DiTConfig, PatternDiT
 from service.inference.scheduler import TRAIN_TIMESTEPS, cosine_alphas_cumprod
@@ -53,11 +53,7 @@ class TrainConfig:
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
-        values = yaml.safe_load(Path(path).read_text()) or {}
-        unknown = set(values) - set(cls.__dataclass_fields__)
-        if unknown:
-            raise ValueError(f"unknown config keys: {sorted(unknown)}")
-        return cls(**values)
+        return config_from_file(cls, path)
 
     def model_config(self) -> DiTConfig:
         cfg = CONFIGS[self.model]()
