@@ -84,7 +84,7 @@ def load_models(settings: Settings) -> LoadedModels:
     try:
         from ..inference.pipeline import PatternGenerator  # written in parallel; absent until it lands
 
-        models.generator = PatternGenerator(model_dir=settings.model_dir, threads=settings.threads)
+        models.generator = PatternGenerator(model_dir=settings.model_dir, threads=settings.threads, autoencoder=models.autoencoder)
     except (ImportError, ModelUnavailable) as error:
         models.unavailable[GENERATOR] = str(error)
     except Exception as error:

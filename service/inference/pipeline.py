@@ -121,7 +121,7 @@ def pad_tokens(features: np.ndarray, mask: np.ndarray, length: int) -> tuple[np.
 class PatternGenerator:
     """Text / sketch / body -> valid GarmentCode patterns, through the committed ONNX models."""
 
-    def __init__(self, model_dir=None, threads: int | None = None):
+    def __init__(self, model_dir=None, threads: int | None = None, autoencoder=None):
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
         from .models import MODEL_DIR
@@ -129,7 +129,8 @@ class PatternGenerator:
 
         model_dir = MODEL_DIR if model_dir is None else model_dir
         self.denoiser = DenoiserRuntime(model_dir, threads)
-        self.autoencoder = PatternAutoEncoderRuntime(model_dir, threads)
+        # The service passes the auto-encoder it already loaded: one copy of it per worker.
+        self.autoencoder = autoencoder if autoencoder is not None else PatternAutoEncoderRuntime(model_dir, threads)
         self.text_encoder = TextEncoderRuntime(model_dir, threads)
         self.sketch_size = SKETCH_SIZE
 
@@ -172,13 +173,13 @@ class PatternGenerator:
         check_request(request)
         results: list = [None] * request.num_samples
         attempts = [0] * request.num_samples
+        feeds = self.condition_feeds(request)  # the conditions are encoded once, whatever the attempts
         for _ in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, r in enumerate(results) if r is None]
             if not pending:
                 break
-            sub = GenerationRequest(**{**request.__dict__, "num_samples": len(pending)})
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
-            latents = self._latents_for(sub, pending, [attempts[i] for i in pending])
+            latents = self._latents_for(feeds, request, pending, [attempts[i] for i in pending])
             for i, latent in zip(pending, latents):
                 decoded = self.autoencoder.decode_latent(latent)
                 if decoded.valid:
@@ -189,10 +190,11 @@ class PatternGenerator:
             raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
         return results
 
-    def _latents_for(self, request: GenerationRequest, indices: list[int], attempts: list[int]) -> np.ndarray:
-        conditional, unconditional = self.condition_feeds(request)
+    def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int]) -> np.ndarray:
+        """Latents (n, 312, 6) on the code grid for the given sample indices and their attempt numbers."""
+        conditional, unconditional = feeds
         n = len(indices)
-        repeat = lambda feeds: {k: np.repeat(v, n, axis=0) for k, v in feeds.items()}  # noqa: E731
+        repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
         noise = np.stack([initial_noise(request.seed, i, a) for i, a in zip(indices, attempts)])  # (n, 39, 48)
         x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, request.guidance, self.denoiser.clip_x0)
         latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 312, 6)
