@@ -12,8 +12,8 @@ batch_size: 128
 learning_rate: 0.0002
 min_learning_rate: 0.00001
 warmup_steps: 100
-max_steps: 600
-max_minutes: 20
+max_steps: 2000
+max_minutes: 45
 eval_interval: 100
 sketch_drop: 0.25
 threads: 2

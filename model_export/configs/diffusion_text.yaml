@@ -11,8 +11,8 @@ batch_size: 128
 learning_rate: 0.0003
 min_learning_rate: 0.00001
 warmup_steps: 200
-max_steps: 2400
-max_minutes: 55
+max_steps: 5000
+max_minutes: 115
 eval_interval: 100
 text_drop: 0.1
 threads: 2

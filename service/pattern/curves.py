@@ -9,6 +9,9 @@ the right of start -> end (the side of (dy, -dx)).
 
 from __future__ import annotations
 
+import math
+from functools import lru_cache
+
 import numpy as np
 
 STRAIGHT, QUADRATIC, CUBIC, CIRCLE = "straight", "quadratic", "cubic", "circle"
@@ -74,13 +77,67 @@ def circle_from_points(start: np.ndarray, end: np.ndarray, through: np.ndarray):
     return radius, bool(large_arc), bool(right)
 
 
+def bernstein(degree: int, t: np.ndarray) -> np.ndarray:
+    """The Bernstein polynomials of `degree` at parameters t (m,): (m, degree + 1); exact 0/1 at t = 0 and 1."""
+    tt = np.asarray(t, dtype=np.float64)[:, None]  # (m, 1)
+    k = np.arange(degree + 1)  # (degree+1,)
+    binomials = np.array([math.comb(degree, int(i)) for i in k], dtype=np.float64)
+    return binomials * tt**k * (1.0 - tt) ** (degree - k)
+
+
+@lru_cache(maxsize=64)
+def _even_bernstein(degree: int, n: int) -> np.ndarray:
+    """`bernstein` at n + 1 evenly spaced parameters, cached read-only: every outline uses the same few."""
+    basis = bernstein(degree, np.linspace(0.0, 1.0, n + 1))
+    basis.setflags(write=False)
+    return basis
+
+
 def bezier_points(control: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Points of the Bezier curve with control polygon (k, 2) at parameters t (m,) -> (m, 2), by de Casteljau."""
-    points = np.broadcast_to(control, (t.shape[0],) + control.shape).copy()  # (m, k, 2)
-    tt = t[:, None, None]
-    for _ in range(control.shape[0] - 1):
-        points = (1 - tt) * points[:, :-1] + tt * points[:, 1:]
-    return points[:, 0]
+    """Points of the Bezier curve with control polygon (k, 2) at parameters t (m,) -> (m, 2)."""
+    return bernstein(control.shape[0] - 1, t) @ control
+
+
+def sample_edges(starts: np.ndarray, ends: np.ndarray, curve_types, params, n: int = 16) -> list[np.ndarray]:
+    """Points along each of E edges from start to end inclusive: (2, 2) straight, (n + 1, 2) curved.
+
+    starts, ends: (E, 2) cm; curve_types: E names; params: E curvature parameters as in the JSON (see
+    `sample_edge`). Beziers of one degree are evaluated together (one Bernstein matrix product), which is
+    what makes outlines of whole panels cheap.
+    """
+    starts = np.asarray(starts, dtype=np.float64).reshape(-1, 2)
+    ends = np.asarray(ends, dtype=np.float64).reshape(-1, 2)
+    chords = np.stack([starts, ends], axis=1)  # (E, 2, 2): a straight edge's points
+    points: list[np.ndarray] = list(chords)
+    by_degree: dict[int, list[int]] = {}
+    for k, curve_type in enumerate(curve_types):
+        if curve_type == STRAIGHT:
+            continue
+        elif curve_type in (QUADRATIC, CUBIC):
+            by_degree.setdefault(2 if curve_type == QUADRATIC else 3, []).append(k)
+        elif curve_type == CIRCLE:
+            points[k] = _circle_points(starts[k], ends[k], params[k], n)
+        else:
+            raise ValueError(f"unknown curvature type {curve_type!r}")
+    for degree, rows in by_degree.items():
+        s, e = starts[rows], ends[rows]  # (q, 2)
+        relative = np.asarray([params[k] for k in rows], dtype=np.float64).reshape(len(rows), degree - 1, 2)
+        controls = relative_to_absolute(s[:, None], e[:, None], relative)  # (q, degree-1, 2)
+        polygon = np.concatenate([s[:, None], controls, e[:, None]], axis=1)  # (q, degree+1, 2)
+        curve = np.einsum("mk,qkd->qmd", _even_bernstein(degree, n), polygon)  # (q, n+1, 2)
+        for k, row_points in zip(rows, curve):
+            points[k] = row_points
+    return points
+
+
+def _circle_points(start: np.ndarray, end: np.ndarray, params, n: int) -> np.ndarray:
+    radius, large_arc, right = float(params[0]), bool(params[1]), bool(params[2])
+    center, a0, sweep = circle_arc_angles(start, end, radius, large_arc, right)
+    r = float(np.hypot(*(start - center)))
+    angles = a0 + sweep * np.linspace(0.0, 1.0, n + 1)
+    points = center + r * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    points[0], points[-1] = start, end  # the clamped radius must not move the endpoints
+    return points
 
 
 def sample_edge(start, end, curve_type: str, params, n: int = 16) -> np.ndarray:
@@ -88,23 +145,7 @@ def sample_edge(start, end, curve_type: str, params, n: int = 16) -> np.ndarray:
 
     `params` is the curvature as in the JSON: [[t, s]] quadratic, [[t1, s1], [t2, s2]] cubic, [radius, large_arc, right] circle.
     """
-    start = np.asarray(start, dtype=np.float64)
-    end = np.asarray(end, dtype=np.float64)
-    if curve_type == STRAIGHT:
-        return np.stack([start, end])
-    t = np.linspace(0.0, 1.0, n + 1)
-    if curve_type in (QUADRATIC, CUBIC):
-        controls = relative_to_absolute(start, end, np.asarray(params, dtype=np.float64).reshape(-1, 2))
-        return bezier_points(np.vstack([start, controls, end]), t)
-    if curve_type == CIRCLE:
-        radius, large_arc, right = float(params[0]), bool(params[1]), bool(params[2])
-        center, a0, sweep = circle_arc_angles(start, end, radius, large_arc, right)
-        r = float(np.hypot(*(start - center)))
-        angles = a0 + sweep * t
-        points = center + r * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-        points[0], points[-1] = start, end  # the clamped radius must not move the endpoints
-        return points
-    raise ValueError(f"unknown curvature type {curve_type!r}")
+    return sample_edges(np.asarray(start)[None], np.asarray(end)[None], [curve_type], [params], n)[0]
 
 
 def edge_length(start, end, curve_type: str, params, n: int = 64) -> float:

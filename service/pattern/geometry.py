@@ -12,13 +12,13 @@ CURVE_SAMPLES = 12  # points per curved edge for outlines
 
 def edge_polylines(panel: Panel, samples: int = CURVE_SAMPLES) -> list[np.ndarray]:
     """Each edge of the panel as points from its start to its end inclusive: (2, 2) straight, (samples + 1, 2) curved."""
+    if not panel.edges:
+        return []
     vertices = np.asarray(panel.vertices, dtype=np.float64)
-    polylines = []
-    for edge in panel.edges:
-        c = edge.curvature
-        polylines.append(curves.sample_edge(vertices[edge.endpoints[0]], vertices[edge.endpoints[1]],
-                                            c.type if c else curves.STRAIGHT, c.params if c else None, samples))
-    return polylines
+    endpoints = np.asarray([edge.endpoints for edge in panel.edges])  # (E, 2) vertex indices
+    kinds = [edge.curvature.type if edge.curvature else curves.STRAIGHT for edge in panel.edges]
+    params = [edge.curvature.params if edge.curvature else None for edge in panel.edges]
+    return curves.sample_edges(vertices[endpoints[:, 0]], vertices[endpoints[:, 1]], kinds, params, samples)
 
 
 def outline(panel: Panel, samples: int = CURVE_SAMPLES) -> np.ndarray:

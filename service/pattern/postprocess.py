@@ -18,7 +18,7 @@ import numpy as np
 from . import curves, geometry
 from . import representation as rep
 from .placement import quaternion_to_matrix
-from .spec import Panel, Specification
+from .spec import Specification
 from .validation import MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections, validate_specification
 
 MAX_STITCH_TAG_DISTANCE_CM = 6.0  # two stitched edges further apart than this are not one stitch
@@ -120,9 +120,10 @@ class _Outline:
     def of(cls, rows: np.ndarray) -> "_Outline":
         n = len(rows)
         vertices = np.concatenate([np.zeros((1, 2)), np.cumsum(rows[:-1, rep.EDGE_VECTOR], axis=0)])  # as decode_pattern
-        panel = Panel(translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0), vertices=vertices.tolist(),
-                      edges=[rep._edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())])
-        polylines = geometry.edge_polylines(panel)
+        edges = [rep._edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())]  # as decode_pattern
+        kinds = [e["curvature"]["type"] if "curvature" in e else curves.STRAIGHT for e in edges]
+        params = [e["curvature"]["params"] if "curvature" in e else None for e in edges]
+        polylines = curves.sample_edges(vertices, np.roll(vertices, -1, axis=0), kinds, params, geometry.CURVE_SAMPLES)
         points = np.concatenate([p[:-1] for p in polylines])
         owner = np.repeat(np.arange(n), [len(p) - 1 for p in polylines])
         return cls(rows, vertices, polylines, points, owner, self_intersections(points))

@@ -7,8 +7,8 @@ edge at most once.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -35,17 +35,25 @@ class Problem:
 
 
 def _finite(values) -> bool:
-    return all(math.isfinite(v) for v in np.asarray(values, dtype=np.float64).ravel())
+    return bool(np.isfinite(np.asarray(values, dtype=np.float64)).all())
+
+
+@lru_cache(maxsize=512)
+def _segment_pairs(m: int) -> tuple[np.ndarray, np.ndarray]:
+    """(i, j), i < j, of the non-adjacent segment pairs of a closed polygon of m points; cached read-only."""
+    i, j = np.triu_indices(m, k=2)
+    keep = ~((i == 0) & (j == m - 1))  # the last segment touches the first
+    i, j = i[keep], j[keep]
+    i.setflags(write=False)
+    j.setflags(write=False)
+    return i, j
 
 
 def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
     """Pairs of non-adjacent segments of the closed polygon (M, 2) that cross; segment i runs from point i to i + 1."""
     a = points
     b = np.roll(points, -1, axis=0)
-    m = len(points)
-    i, j = np.triu_indices(m, k=2)
-    keep = ~((i == 0) & (j == m - 1))  # the last segment touches the first
-    i, j = i[keep], j[keep]
+    i, j = _segment_pairs(len(points))
     # Bounding boxes first: most pairs are far apart.
     lo, hi = np.minimum(a, b), np.maximum(a, b)  # (M, 2)
     near = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
