@@ -1,0 +1,207 @@
+"""Lower garments: the fitted (pencil) skirt and the two-panel skirt, fitted to a body.
+
+Each program reads GarmentCode's design parameters (`design` is the tree of chosen values, `design[group][name]`)
+and a complete body (the 26 measurements plus GarmentCode's derived `_` values, in cm and degrees), and returns
+its panels with named interfaces and the stitches between them. The construction rules follow what GarmentCode
+builds for the same parameters (so that the engine reproduces GarmentCodeData), written for this engine.
+
+A panel's local frame: x to the wearer's left when seen from the front, y up, the hem near y = 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .edges import Edge, curve_from_tangent, insert_v, line, split_by_length
+from .panel import PanelDraft
+
+FRONT_Z, BACK_Z = 25.0, -20.0  # cm in front of / behind the body axis where skirt panels are laid out
+SLIT_WIDTH_CM = 2.0  # opening of a front or back slit at the hem
+MIN_SKIRT_LENGTH_CM = 5.0
+
+
+class UnsupportedDesign(ValueError):
+    """A design this engine has no program for yet (reported and counted, never emitted)."""
+
+
+class ImpossibleDesign(ValueError):
+    """A design whose numbers give no sewable panel on this body (rejected and counted)."""
+
+
+@dataclass
+class Component:
+    """Panels and the stitches between their interfaces; `top` names each panel's waist interface."""
+
+    panels: list[PanelDraft]
+    stitches: list[tuple[tuple[str, int], tuple[str, int]]] = field(default_factory=list)
+    top: dict[str, str] = field(default_factory=dict)  # panel name -> interface name at the waist
+
+    def stitch(self, a: PanelDraft, a_interface: str, b: PanelDraft, b_interface: str) -> None:
+        """Edge-to-edge stitches between two interfaces of the same edge count, in order."""
+        ids_a, ids_b = a.interfaces[a_interface], b.interfaces[b_interface]
+        if len(ids_a) != len(ids_b):
+            raise ImpossibleDesign(f"{a.name}.{a_interface} has {len(ids_a)} edges, {b.name}.{b_interface} {len(ids_b)}")
+        self.stitches += [((a.name, i), (b.name, j)) for i, j in zip(ids_a, ids_b)]
+
+
+def lerp(a: float, b: float, factor: float) -> float:
+    return a + (b - a) * factor
+
+
+def rise_measurements(body: dict, rise: float) -> tuple[float, float, float]:
+    """(waist, hip depth, back waist) at a waistline lowered by `rise` (1: natural waist, 0: hip line)."""
+    return (lerp(body["hips"], body["waist"], rise), rise * body["hips_line"],
+            lerp(body["hip_back_width"], body["waist_back_width"], rise))
+
+
+# ------------------------------------------------------------------------------------------------------
+# Pencil skirt
+# ------------------------------------------------------------------------------------------------------
+
+
+def fitted_skirt_panel(name: str, body: dict, design: dict, *, waist: float, hips: float, hips_depth: float,
+                       length: float, hipline_ext: float = 1.0, dart_position: float, dart_frac: float,
+                       double_dart: bool = False, slit: float = 0.0, left_slit: float = 0.0,
+                       right_slit: float = 0.0) -> PanelDraft:
+    """One half-girth panel of a pencil skirt: `waist` and `hips` are the panel's share of the girths (cm).
+
+    The sides curve in from the hem to the hip line and on to the waist; what the side seams do not take in
+    of hips - waist goes into darts at the top.
+    """
+    flare = design["flare"]
+    low_width = body["hips"] * (flare - 1) / 4 + hips  # half the hem width of this panel
+    adj_hips_depth = hips_depth * hipline_ext
+    dart_depth = max(hips_depth * dart_frac - (hips_depth - adj_hips_depth), 0.0)
+    w_diff = hips - waist
+    hw_shift = min(np.tan(np.deg2rad(body["_hip_inclination"])) * adj_hips_depth, w_diff)  # side seam slant
+    angle_shift = np.tan(np.deg2rad(design["low_angle"])) * low_width
+    top_y = length + adj_hips_depth
+    straight = abs(flare - 1) < 1e-3
+
+    hem_right, hem_left = np.array([hips - low_width, angle_shift]), np.array([hips + low_width, -angle_shift])
+    right_bottom = (line(hem_right, [0, length]) if straight
+                    else curve_from_tangent(hem_right, [0, length], end_tangent=(0, 1), guess=(0.75, 0)))
+    right_top = curve_from_tangent(right_bottom.end, [hw_shift, top_y], start_tangent=(0, 1))
+    top = line(right_top.end, [hips * 2 - hw_shift, top_y])
+    left_top = curve_from_tangent(top.end, [hips * 2, length], end_tangent=(0, -1))
+    left_bottom = (line(left_top.end, hem_left) if straight
+                   else curve_from_tangent(left_top.end, hem_left, start_tangent=(0, -1), guess=(0.25, 0)))
+    bottom = line(left_bottom.end, right_bottom.start)
+
+    right_pieces = split_by_length(right_bottom, [right_slit, 1 - right_slit]) if right_slit else [right_bottom]
+    left_pieces = split_by_length(left_bottom, [1 - left_slit, left_slit]) if left_slit else [left_bottom]
+    if slit:
+        bottom_pieces, _ = insert_v(bottom, bottom.length() / 2, SLIT_WIDTH_CM, slit * length)
+        bottom_interface = [bottom_pieces[0], bottom_pieces[-1]]
+    else:
+        bottom_pieces = bottom_interface = [bottom]
+
+    top_pieces, darts = [top], []
+    if w_diff > hw_shift:
+        top_pieces, darts = _top_darts(top, w_diff - hw_shift, dart_depth, dart_position, double_dart)
+
+    loop = [*right_pieces, right_top, *top_pieces, left_top, *left_pieces, *bottom_pieces]
+    panel = PanelDraft(name, loop, label="leg")
+    panel.interfaces = {
+        "right": [panel.index(right_pieces[-1]), panel.index(right_top)],
+        "left": [panel.index(left_top), panel.index(left_pieces[0])],
+        "top": [panel.index(e) for e in top_pieces if not any(e is leg for dart in darts for leg in dart)],
+        "bottom": [panel.index(e) for e in bottom_interface],
+    }
+    panel.inner_stitches = [(panel.index(a), panel.index(b)) for a, b in darts]
+    panel.top_center_pivot()  # after the indices: moving the loop makes new edge objects
+    return panel
+
+
+def _top_darts(top: Edge, dart_width: float, dart_depth: float, position: float, double: bool):
+    """The top edge with its darts: (the pieces in order, [(leg, leg)] per dart). `position`: a dart's
+    distance from the centre of the top (the inner of a pair sits closer, a pair shares the width)."""
+    if double:
+        # Two pairs, each dart half as wide; `centers` are the darts' centres relative to the top's middle.
+        gap, w = position * 0.5, dart_width  # gap: between the centres of a pair
+        centers = [-(position + gap / 2 + w / 2) - w / 4, -(position - gap / 2) - w / 4,
+                   position - gap / 2 + w / 4, position + gap / 2 + w / 2 + w / 4]
+        widths = [w / 2] * 4
+        depths = [dart_depth * 0.9, dart_depth, dart_depth, dart_depth * 0.9]
+    else:
+        centers = [-position - dart_width / 2, position + dart_width / 2]
+        widths, depths = [dart_width] * 2, [dart_depth] * 2
+    length = top.length()
+    pieces, darts = [top], []
+    for center, width, depth in zip(centers, widths, depths):
+        last = pieces[-1]
+        consumed = length - last.length()  # how far along the top the remaining piece starts
+        cut, legs = insert_v(last, length / 2 + center - consumed, width, depth)
+        pieces = pieces[:-1] + cut
+        darts.append((legs[0], legs[1]))
+    return pieces, darts
+
+
+def pencil_skirt(body: dict, design: dict, rise: float | None = None) -> Component:
+    d = design["pencil-skirt"]
+    if d.get("style_side_cut"):
+        raise UnsupportedDesign("pencil-skirt.style_side_cut (decorative side cut-outs) has no program yet")
+    rise = d["rise"] if rise is None else rise
+    waist, hips_depth, back_waist = rise_measurements(body, rise)
+    length = d["length"] * body["_leg_length"]
+    slits = {"left_slit": d["left_slit"], "right_slit": d["right_slit"]}
+    front = fitted_skirt_panel(
+        "skirt_front", body, d, waist=(waist - back_waist) / 2, hips=(body["hips"] - body["hip_back_width"]) / 2,
+        hips_depth=hips_depth, length=length, dart_position=body["bust_points"] / 2, dart_frac=0.8,
+        slit=d["front_slit"], **slits,
+    ).translate_to([0, body["_waist_level"], FRONT_Z])
+    back = fitted_skirt_panel(
+        "skirt_back", body, d, waist=back_waist / 2, hips=body["hip_back_width"] / 2, hips_depth=hips_depth,
+        length=length, hipline_ext=1.05, dart_position=body["bum_points"] / 2, dart_frac=0.85, double_dart=True,
+        slit=d["back_slit"], **slits,
+    ).translate_to([0, body["_waist_level"], BACK_Z])
+    component = Component([front, back], top={"skirt_front": "top", "skirt_back": "top"})
+    component.stitch(front, "right", back, "right")
+    component.stitch(front, "left", back, "left")
+    return component
+
+
+# ------------------------------------------------------------------------------------------------------
+# Two-panel skirt
+# ------------------------------------------------------------------------------------------------------
+
+
+def skirt_panel(name: str, *, waist_length: float, length: float, ruffles: float, flare: float,
+                bottom_cut: float) -> PanelDraft:
+    """A trapezoid: `waist_length` gathered by `ruffles` at the top, `flare` cm wider each side at the hem;
+    `bottom_cut` (a fraction of the side) leaves the lowest part of each side seam open."""
+    top_width = waist_length * ruffles
+    low_width = top_width + 2 * flare
+    right = [line([0, 0], [flare, length])]
+    if bottom_cut:
+        right = split_by_length(right[0], [bottom_cut / length, 1 - bottom_cut / length])
+    waist = line(right[-1].end, [flare + top_width, length])
+    left = [line(waist.end, [low_width, 0])]
+    if bottom_cut:
+        left = split_by_length(left[0], [1 - bottom_cut / length, bottom_cut / length])
+    bottom = line(left[-1].end, right[0].start)
+    panel = PanelDraft(name, [*right, waist, *left, bottom], label="leg")
+    panel.interfaces = {"right": [panel.index(right[-1])], "top": [panel.index(waist)],
+                        "left": [panel.index(left[0])], "bottom": [panel.index(bottom)]}
+    panel.top_center_pivot()
+    return panel
+
+
+def skirt2(body: dict, design: dict, rise: float | None = None) -> Component:
+    d = design["skirt"]
+    rise = d["rise"] if rise is None else rise
+    waist, hip_line, back_waist = rise_measurements(body, rise)
+    length = max(hip_line + d["length"] * body["_leg_length"], MIN_SKIRT_LENGTH_CM)
+    shared = {"length": length, "ruffles": d["ruffle"], "flare": d["flare"], "bottom_cut": d["bottom_cut"] * d["length"]}
+    front = skirt_panel("skirt_front", waist_length=waist - back_waist, **shared).translate_to(
+        [0, body["_waist_level"], FRONT_Z])
+    back = skirt_panel("skirt_back", waist_length=back_waist, **shared).translate_to([0, body["_waist_level"], BACK_Z])
+    component = Component([front, back], top={"skirt_front": "top", "skirt_back": "top"})
+    component.stitch(front, "right", back, "right")
+    component.stitch(front, "left", back, "left")
+    return component
+
+
+BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2}

@@ -1,0 +1,156 @@
+"""Panel edges for the garment engine, as small value objects over numpy points (units: cm).
+
+An edge holds absolute 2D points: its start, its end and, for a Bezier curve, its control points. Programs
+build loops of edges in one panel frame, so moving a panel moves points, never curvature. The JSON form
+(relative control points, `service.pattern.curves` convention) is produced only on assembly.
+
+Lengths of curves come from a fine polyline of the one curve sampler (`service.pattern.curves.sample_edge`);
+a split by length finds the curve parameter there and crops the Bezier exactly (de Casteljau).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from service.pattern import curves
+
+MIN_PIECE_CM = 1e-2  # a V this close to an end of its edge starts or ends there, leaving no sliver
+LENGTH_SAMPLES = 256  # polyline points per curve for lengths and splits by length (error << 1 mm)
+
+
+@dataclass(frozen=True, eq=False)  # eq=False: numpy fields; edges are told apart by identity
+class Edge:
+    """A straight edge (no controls) or a quadratic/cubic Bezier (1 or 2 absolute control points)."""
+
+    start: np.ndarray  # (2,)
+    end: np.ndarray  # (2,)
+    controls: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # (k, 2), k in {0, 1, 2}
+    label: str = ""
+
+    @property
+    def curve_type(self) -> str:
+        return (curves.STRAIGHT, curves.QUADRATIC, curves.CUBIC)[len(self.controls)]
+
+    def relative_params(self) -> list:
+        """The JSON curvature params: [[t, s]] or [[t1, s1], [t2, s2]] relative to start -> end."""
+        return curves.absolute_to_relative(self.start, self.end, self.controls).tolist()
+
+    def points(self, n: int = LENGTH_SAMPLES) -> np.ndarray:
+        """Points along the edge (m, 2), start and end included."""
+        params = self.relative_params() if len(self.controls) else None
+        return curves.sample_edge(self.start, self.end, self.curve_type, params, n)
+
+    def length(self) -> float:
+        if not len(self.controls):
+            return float(np.hypot(*(self.end - self.start)))
+        return float(np.sum(np.hypot(*np.diff(self.points(), axis=0).T)))
+
+    def reversed(self) -> "Edge":
+        return replace(self, start=self.end, end=self.start, controls=self.controls[::-1].copy())
+
+    def moved(self, shift: np.ndarray) -> "Edge":
+        return replace(self, start=self.start + shift, end=self.end + shift, controls=self.controls + shift)
+
+    def labelled(self, label: str) -> "Edge":
+        return replace(self, label=label)
+
+
+def line(start, end, label: str = "") -> Edge:
+    return Edge(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64), label=label)
+
+
+def polyline(*points) -> list[Edge]:
+    """Straight edges through the points in order (not closed)."""
+    return [line(a, b) for a, b in zip(points[:-1], points[1:])]
+
+
+def quadratic(start, end, control) -> Edge:
+    return Edge(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64),
+                np.asarray(control, dtype=np.float64).reshape(1, 2))
+
+
+def curve_from_tangent(start, end, *, start_tangent=None, end_tangent=None, guess=(0.5, 0.0)) -> Edge:
+    """A quadratic Bezier from start to end leaving start along `start_tangent` or arriving along `end_tangent`.
+
+    One tangent leaves a ray of valid control points; we take the point on it as far from the pinned end as
+    the relative `guess` (t, s) is -- where an angle-only fit started at the guess ends up -- so the curve is
+    as close to the designer's guess as the tangent allows.
+    """
+    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
+    guess_point = curves.relative_to_absolute(start, end, np.asarray(guess, dtype=np.float64).reshape(1, 2))[0]
+    if end_tangent is not None:
+        direction = np.asarray(end_tangent, dtype=np.float64) / np.linalg.norm(end_tangent)
+        control = end - np.linalg.norm(guess_point - end) * direction
+    elif start_tangent is not None:
+        direction = np.asarray(start_tangent, dtype=np.float64) / np.linalg.norm(start_tangent)
+        control = start + np.linalg.norm(guess_point - start) * direction
+    else:
+        raise ValueError("curve_from_tangent needs a start or an end tangent")
+    return quadratic(start, end, control)
+
+
+def _bezier_crop(polygon: np.ndarray, t0: float, t1: float) -> np.ndarray:
+    """The control polygon (k, 2) of the Bezier restricted to parameters [t0, t1] (de Casteljau, twice)."""
+
+    def split(poly: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
+        left, right, points = [poly[0]], [poly[-1]], poly
+        while len(points) > 1:
+            points = (1 - t) * points[:-1] + t * points[1:]
+            left.append(points[0])
+            right.append(points[-1])
+        return np.array(left), np.array(right[::-1])
+
+    _, tail = split(polygon, t0)
+    if t1 >= 1.0:
+        return tail
+    head, _ = split(tail, (t1 - t0) / (1 - t0))
+    return head
+
+
+def split_by_length(edge: Edge, fractions) -> list[Edge]:
+    """The edge cut into consecutive pieces whose lengths are the given fractions (summing to 1) of its length."""
+    cumulative = np.cumsum(np.asarray(fractions, dtype=np.float64))[:-1]
+    if not len(edge.controls):
+        cuts = [edge.start + f * (edge.end - edge.start) for f in cumulative]
+        points = [edge.start, *cuts, edge.end]
+        return [replace(edge, start=a, end=b) for a, b in zip(points[:-1], points[1:])]
+    sampled = edge.points()  # (m, 2) at evenly spaced parameters
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(sampled, axis=0).T))])
+    params = np.interp(cumulative * along[-1], along, np.linspace(0.0, 1.0, len(sampled)))
+    bounds = [0.0, *params.tolist(), 1.0]
+    polygon = np.vstack([edge.start, edge.controls, edge.end])
+    pieces = []
+    for t0, t1 in zip(bounds[:-1], bounds[1:]):
+        crop = _bezier_crop(polygon, t0, t1)
+        pieces.append(replace(edge, start=crop[0], end=crop[-1], controls=crop[1:-1]))
+    # The pieces share their cut points exactly, and the outer ends stay the edge's own.
+    pieces[0] = replace(pieces[0], start=edge.start)
+    pieces[-1] = replace(pieces[-1], end=edge.end)
+    for k in range(1, len(pieces)):
+        pieces[k] = replace(pieces[k], start=pieces[k - 1].end)
+    return pieces
+
+
+def right_normal(edge: Edge) -> np.ndarray:
+    """Unit vector to the right of start -> end, (dy, -dx) / length."""
+    d = edge.end - edge.start
+    return np.array([d[1], -d[0]]) / np.hypot(*d)
+
+
+def insert_v(edge: Edge, center: float, width: float, depth: float) -> tuple[list[Edge], list[Edge]]:
+    """A V (dart or slit) cut into a straight edge at distance `center` from its start, opening `width` wide and
+    reaching `depth` to the right of the edge: (the edge's pieces in order, the two legs of the V)."""
+    if len(edge.controls):
+        raise ValueError("insert_v cuts only straight edges")
+    u = (edge.end - edge.start) / edge.length()
+    left_end = edge.start + (center - width / 2) * u
+    right_start = edge.start + (center + width / 2) * u
+    tip = edge.start + center * u + depth * right_normal(edge)
+    legs = [line(left_end, tip), line(tip, right_start)]
+    pieces = [replace(edge, end=left_end)] if center - width / 2 > MIN_PIECE_CM else []
+    pieces += legs
+    if edge.length() - (center + width / 2) > MIN_PIECE_CM:
+        pieces.append(replace(edge, start=right_start))
+    return pieces, legs
