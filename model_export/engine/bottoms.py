@@ -10,44 +10,17 @@ A panel's local frame: x to the wearer's left when seen from the front, y up, th
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
+from .component import Component, lerp
+from .component import UnsupportedDesign
 from .edges import Edge, curve_from_tangent, insert_v, line, split_by_length
+from .interfaces import Interface
 from .panel import PanelDraft
 
 FRONT_Z, BACK_Z = 25.0, -20.0  # cm in front of / behind the body axis where skirt panels are laid out
 SLIT_WIDTH_CM = 2.0  # opening of a front or back slit at the hem
 MIN_SKIRT_LENGTH_CM = 5.0
-
-
-class UnsupportedDesign(ValueError):
-    """A design this engine has no program for yet (reported and counted, never emitted)."""
-
-
-class ImpossibleDesign(ValueError):
-    """A design whose numbers give no sewable panel on this body (rejected and counted)."""
-
-
-@dataclass
-class Component:
-    """Panels and the stitches between their interfaces; `top` names each panel's waist interface."""
-
-    panels: list[PanelDraft]
-    stitches: list[tuple[tuple[str, int], tuple[str, int]]] = field(default_factory=list)
-    top: dict[str, str] = field(default_factory=dict)  # panel name -> interface name at the waist
-
-    def stitch(self, a: PanelDraft, a_interface: str, b: PanelDraft, b_interface: str) -> None:
-        """Edge-to-edge stitches between two interfaces of the same edge count, in order."""
-        ids_a, ids_b = a.interfaces[a_interface], b.interfaces[b_interface]
-        if len(ids_a) != len(ids_b):
-            raise ImpossibleDesign(f"{a.name}.{a_interface} has {len(ids_a)} edges, {b.name}.{b_interface} {len(ids_b)}")
-        self.stitches += [((a.name, i), (b.name, j)) for i, j in zip(ids_a, ids_b)]
-
-
-def lerp(a: float, b: float, factor: float) -> float:
-    return a + (b - a) * factor
 
 
 def rise_measurements(body: dict, rise: float) -> tuple[float, float, float]:
@@ -63,12 +36,13 @@ def rise_measurements(body: dict, rise: float) -> tuple[float, float, float]:
 
 def fitted_skirt_panel(name: str, body: dict, design: dict, *, waist: float, hips: float, hips_depth: float,
                        length: float, hipline_ext: float = 1.0, dart_position: float, dart_frac: float,
-                       double_dart: bool = False, slit: float = 0.0, left_slit: float = 0.0,
+                       double_dart: bool = False, top_match: float, slit: float = 0.0, left_slit: float = 0.0,
                        right_slit: float = 0.0) -> PanelDraft:
     """One half-girth panel of a pencil skirt: `waist` and `hips` are the panel's share of the girths (cm).
 
     The sides curve in from the hem to the hip line and on to the waist; what the side seams do not take in
-    of hips - waist goes into darts at the top.
+    of hips - waist goes into darts at the top. `top_match`: the body's length that the top is sewn to
+    (the top gathers by its length over it).
     """
     flare = design["flare"]
     low_width = body["hips"] * (flare - 1) / 4 + hips  # half the hem width of this panel
@@ -104,14 +78,20 @@ def fitted_skirt_panel(name: str, body: dict, design: dict, *, waist: float, hip
 
     loop = [*right_pieces, right_top, *top_pieces, left_top, *left_pieces, *bottom_pieces]
     panel = PanelDraft(name, loop, label="leg")
+    top_interface = [e for e in top_pieces if not any(e is leg for dart in darts for leg in dart)]
+    top_length = sum(e.length() for e in top_interface)
+    right_ruffle = [1.0] * len(right_pieces[-1:]) + [hipline_ext]  # the back's extended hip line eases in
     panel.interfaces = {
-        "right": [panel.index(right_pieces[-1]), panel.index(right_top)],
-        "left": [panel.index(left_top), panel.index(left_pieces[0])],
-        "top": [panel.index(e) for e in top_pieces if not any(e is leg for dart in darts for leg in dart)],
-        "bottom": [panel.index(e) for e in bottom_interface],
+        "right": panel.interface([right_pieces[-1], right_top], right_ruffle),
+        "left": panel.interface([left_top, left_pieces[0]], right_ruffle[::-1]),
+        "top": panel.interface(top_interface, top_length / top_match),
+        "bottom": panel.interface(bottom_interface),
     }
-    panel.inner_stitches = [(panel.index(a), panel.index(b)) for a, b in darts]
-    panel.top_center_pivot()  # after the indices: moving the loop makes new edge objects
+    # The seam runs down the right side and up the left one: their ends away from the hem run against it.
+    panel.interfaces["left"].items[0].flipped = True
+    panel.interfaces["right"].items[-1].flipped = True
+    panel.inner_stitches = [(a.key, b.key) for a, b in darts]
+    panel.top_center_pivot()
     return panel
 
 
@@ -150,17 +130,22 @@ def pencil_skirt(body: dict, design: dict, rise: float | None = None) -> Compone
     front = fitted_skirt_panel(
         "skirt_front", body, d, waist=(waist - back_waist) / 2, hips=(body["hips"] - body["hip_back_width"]) / 2,
         hips_depth=hips_depth, length=length, dart_position=body["bust_points"] / 2, dart_frac=0.8,
-        slit=d["front_slit"], **slits,
+        top_match=body["waist"] - body["waist_back_width"], slit=d["front_slit"], **slits,
     ).translate_to([0, body["_waist_level"], FRONT_Z])
     back = fitted_skirt_panel(
         "skirt_back", body, d, waist=back_waist / 2, hips=body["hip_back_width"] / 2, hips_depth=hips_depth,
         length=length, hipline_ext=1.05, dart_position=body["bum_points"] / 2, dart_frac=0.85, double_dart=True,
-        slit=d["back_slit"], **slits,
+        top_match=body["waist_back_width"], slit=d["back_slit"], **slits,
     ).translate_to([0, body["_waist_level"], BACK_Z])
-    component = Component([front, back], top={"skirt_front": "top", "skirt_back": "top"})
-    component.stitch(front, "right", back, "right")
-    component.stitch(front, "left", back, "left")
-    return component
+    skirt = Component([front, back], rise=rise)
+    skirt.sew(front.interfaces["right"], back.interfaces["right"])
+    skirt.sew(front.interfaces["left"], back.interfaces["left"])
+    skirt.interfaces = {
+        # Around the waist: the front left to right, then the back right to left.
+        "top": Interface.joined(front.interfaces["top"].flip_edges(), back.interfaces["top"].reverse(True)),
+        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
+    }
+    return skirt
 
 
 # ------------------------------------------------------------------------------------------------------
@@ -169,22 +154,27 @@ def pencil_skirt(body: dict, design: dict, rise: float | None = None) -> Compone
 
 
 def skirt_panel(name: str, *, waist_length: float, length: float, ruffles: float, flare: float,
-                bottom_cut: float) -> PanelDraft:
+                bottom_cut: float, top_match: float | None = None) -> PanelDraft:
     """A trapezoid: `waist_length` gathered by `ruffles` at the top, `flare` cm wider each side at the hem;
-    `bottom_cut` (a fraction of the side) leaves the lowest part of each side seam open."""
+    `bottom_cut` (a fraction of the side) leaves the lowest part of each side seam open. `top_match`: the
+    length the top is sewn to, when it is not the waist length itself."""
     top_width = waist_length * ruffles
     low_width = top_width + 2 * flare
     right = [line([0, 0], [flare, length])]
-    if bottom_cut:
+    if bottom_cut > 0:  # a negative cut (a skirt shorter than its hip depth) leaves the seam closed
         right = split_by_length(right[0], [bottom_cut / length, 1 - bottom_cut / length])
     waist = line(right[-1].end, [flare + top_width, length])
     left = [line(waist.end, [low_width, 0])]
-    if bottom_cut:
+    if bottom_cut > 0:
         left = split_by_length(left[0], [1 - bottom_cut / length, bottom_cut / length])
     bottom = line(left[-1].end, right[0].start)
     panel = PanelDraft(name, [*right, waist, *left, bottom], label="leg")
-    panel.interfaces = {"right": [panel.index(right[-1])], "top": [panel.index(waist)],
-                        "left": [panel.index(left[0])], "bottom": [panel.index(bottom)]}
+    panel.interfaces = {
+        "right": panel.interface([right[-1]]),
+        "top": panel.interface([waist], waist.length() / top_match if top_match else ruffles).reverse(True),
+        "left": panel.interface([left[0]]),
+        "bottom": panel.interface([bottom]),
+    }
     panel.top_center_pivot()
     return panel
 
@@ -195,13 +185,16 @@ def skirt2(body: dict, design: dict, rise: float | None = None) -> Component:
     waist, hip_line, back_waist = rise_measurements(body, rise)
     length = max(hip_line + d["length"] * body["_leg_length"], MIN_SKIRT_LENGTH_CM)
     shared = {"length": length, "ruffles": d["ruffle"], "flare": d["flare"], "bottom_cut": d["bottom_cut"] * d["length"]}
-    front = skirt_panel("skirt_front", waist_length=waist - back_waist, **shared).translate_to(
-        [0, body["_waist_level"], FRONT_Z])
-    back = skirt_panel("skirt_back", waist_length=back_waist, **shared).translate_to([0, body["_waist_level"], BACK_Z])
-    component = Component([front, back], top={"skirt_front": "top", "skirt_back": "top"})
-    component.stitch(front, "right", back, "right")
-    component.stitch(front, "left", back, "left")
-    return component
+    front = skirt_panel("skirt_front", waist_length=waist - back_waist, top_match=body["waist"] - body["waist_back_width"],
+                        **shared).translate_to([0, body["_waist_level"], FRONT_Z])
+    back = skirt_panel("skirt_back", waist_length=back_waist, top_match=body["waist_back_width"],
+                       **shared).translate_to([0, body["_waist_level"], BACK_Z])
+    skirt = Component([front, back], rise=rise)
+    skirt.sew(front.interfaces["right"], back.interfaces["right"])
+    skirt.sew(front.interfaces["left"], back.interfaces["left"])
+    skirt.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
+                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
+    return skirt
 
 
 BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2}

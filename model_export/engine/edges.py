@@ -10,6 +10,7 @@ a split by length finds the curve parameter there and crops the Bezier exactly (
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -18,6 +19,13 @@ from service.pattern import curves
 
 MIN_PIECE_CM = 1e-2  # a V this close to an end of its edge starts or ends there, leaving no sliver
 LENGTH_SAMPLES = 256  # polyline points per curve for lengths and splits by length (error << 1 mm)
+LINEAR_INSIDE = 9  # inner points of a curve where GarmentCode takes bounding boxes of linearized edges
+
+_keys = itertools.count()
+
+
+def new_key() -> int:
+    return next(_keys)
 
 
 @dataclass(frozen=True, eq=False)  # eq=False: numpy fields; edges are told apart by identity
@@ -28,6 +36,9 @@ class Edge:
     end: np.ndarray  # (2,)
     controls: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # (k, 2), k in {0, 1, 2}
     label: str = ""
+    # Which logical edge this is: kept when the edge is moved, reversed or labelled, new for each piece of a
+    # split. Interfaces and stitches refer to edges by key, so they survive every change of the loop.
+    key: int = field(default_factory=new_key)
 
     @property
     def curve_type(self) -> str:
@@ -41,6 +52,12 @@ class Edge:
         """Points along the edge (m, 2), start and end included."""
         params = self.relative_params() if len(self.controls) else None
         return curves.sample_edge(self.start, self.end, self.curve_type, params, n)
+
+    def linearized(self) -> np.ndarray:
+        """Start, LINEAR_INSIDE evenly spaced curve points (curves only), end: (m, 2)."""
+        if not len(self.controls):
+            return np.stack([self.start, self.end])
+        return self.points(LINEAR_INSIDE + 1)
 
     def length(self) -> float:
         if not len(self.controls):
@@ -115,7 +132,7 @@ def split_by_length(edge: Edge, fractions) -> list[Edge]:
     if not len(edge.controls):
         cuts = [edge.start + f * (edge.end - edge.start) for f in cumulative]
         points = [edge.start, *cuts, edge.end]
-        return [replace(edge, start=a, end=b) for a, b in zip(points[:-1], points[1:])]
+        return [replace(edge, start=a, end=b, key=new_key()) for a, b in zip(points[:-1], points[1:])]
     sampled = edge.points()  # (m, 2) at evenly spaced parameters
     along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(sampled, axis=0).T))])
     params = np.interp(cumulative * along[-1], along, np.linspace(0.0, 1.0, len(sampled)))
@@ -124,7 +141,7 @@ def split_by_length(edge: Edge, fractions) -> list[Edge]:
     pieces = []
     for t0, t1 in zip(bounds[:-1], bounds[1:]):
         crop = _bezier_crop(polygon, t0, t1)
-        pieces.append(replace(edge, start=crop[0], end=crop[-1], controls=crop[1:-1]))
+        pieces.append(replace(edge, start=crop[0], end=crop[-1], controls=crop[1:-1], key=new_key()))
     # The pieces share their cut points exactly, and the outer ends stay the edge's own.
     pieces[0] = replace(pieces[0], start=edge.start)
     pieces[-1] = replace(pieces[-1], end=edge.end)
@@ -149,8 +166,8 @@ def insert_v(edge: Edge, center: float, width: float, depth: float) -> tuple[lis
     right_start = edge.start + (center + width / 2) * u
     tip = edge.start + center * u + depth * right_normal(edge)
     legs = [line(left_end, tip), line(tip, right_start)]
-    pieces = [replace(edge, end=left_end)] if center - width / 2 > MIN_PIECE_CM else []
+    pieces = [replace(edge, end=left_end, key=new_key())] if center - width / 2 > MIN_PIECE_CM else []
     pieces += legs
     if edge.length() - (center + width / 2) > MIN_PIECE_CM:
-        pieces.append(replace(edge, start=right_start))
+        pieces.append(replace(edge, start=right_start, key=new_key()))
     return pieces, legs

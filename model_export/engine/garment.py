@@ -13,7 +13,10 @@ from service.conditions.body import derived_values
 from service.pattern.spec import parse_specification
 from service.pattern.validation import validate_specification
 
-from .bottoms import BOTTOMS, Component, ImpossibleDesign, UnsupportedDesign
+from .bands import BANDS
+from .bottoms import BOTTOMS
+from .component import Component, ImpossibleDesign, UnsupportedDesign
+from .interfaces import MatchError, Seam
 
 WAIST_LABEL = "lower_interface"  # GarmentCode's label of the edges a garment hangs from at the waist
 
@@ -37,37 +40,56 @@ def complete_body(body: Mapping[str, Any]) -> dict:
     return {**derived_values(tree), **tree}
 
 
-def garment_components(design: dict, body: dict) -> list[Component]:
+BELT_GAP_CM = 5.0  # how far below a waistband its skirt is laid out before sewing
+
+
+def garment_components(design: dict, body: dict) -> tuple[list[Component], list[Seam]]:
+    """The garment's parts, top to bottom, and the seams between them."""
     meta = design["meta"]
     if meta.get("upper"):
         raise UnsupportedDesign(f"upper garment {meta['upper']!r} has no program yet")
-    if meta.get("wb"):
-        raise UnsupportedDesign(f"waistband {meta['wb']!r} has no program yet")
-    bottom = meta.get("bottom")
+    bottom, belt_name = meta.get("bottom"), meta.get("wb")
     if not bottom:
         raise ImpossibleDesign("the design has neither an upper nor a lower garment")
     if bottom not in BOTTOMS:
         raise UnsupportedDesign(f"lower garment {bottom!r} has no program yet")
+    if belt_name and belt_name not in BANDS:
+        raise UnsupportedDesign(f"waistband {belt_name!r} has no program yet")
     lower = BOTTOMS[bottom](body, design)
-    # The waist edges of the outermost lower part carry the hanging label (no belt or upper above them).
-    for panel in lower.panels:
-        for k in panel.interfaces[lower.top[panel.name]]:
-            panel.edges[k] = panel.edges[k].labelled(WAIST_LABEL)
-    return [lower]
+    parts, seams = [], []
+    if belt_name:
+        belt = BANDS[belt_name](body, design, rise=lower.rise)
+        belt.interfaces["top"].label(WAIST_LABEL)
+        parts.append(belt)
+    if parts:
+        lower.place_by_interface(lower.interfaces["top"], parts[-1].interfaces["bottom"], gap=BELT_GAP_CM)
+        seams.append(Seam(parts[-1].interfaces["bottom"], lower.interfaces["top"]))
+    else:
+        # The waist edges of the topmost part carry the hanging label.
+        lower.interfaces["top"].label(WAIST_LABEL)
+    parts.append(lower)
+    return parts, seams
 
 
 def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str = "garment") -> dict:
     """The specification JSON of the garment; raises UnsupportedDesign / ImpossibleDesign instead of a bad pattern."""
     values = design_values(design)
-    components = garment_components(values, complete_body(body))
+    try:
+        components, joins = garment_components(values, complete_body(body))
+    except MatchError as error:
+        raise ImpossibleDesign(str(error)) from None
     panels, stitches = {}, []
+    by_name = {panel.name: panel for c in components for panel in c.panels}
+
+    def side(name: str, key: int) -> dict:
+        return {"panel": name, "edge": by_name[name].index(key)}
+
     for component in components:
         for panel in component.panels:
             panels[panel.name] = panel.assembly()
-            stitches += [[{"panel": panel.name, "edge": a}, {"panel": panel.name, "edge": b}]
-                         for a, b in panel.inner_stitches]
-    for component in components:
-        stitches += [[{"panel": pa, "edge": ea}, {"panel": pb, "edge": eb}] for (pa, ea), (pb, eb) in component.stitches]
+            stitches += [[side(panel.name, a), side(panel.name, b)] for a, b in panel.inner_stitches]
+    for seam in [s for c in components for s in c.seams] + joins:
+        stitches += [[side(*a), side(*b)] for a, b in seam.pairs()]
     spec = {
         "pattern": {"panels": panels, "stitches": stitches, "panel_order": sorted(panels)},
         "parameters": {},

@@ -6,7 +6,7 @@ Placement follows GarmentCode's conventions, so that our patterns line up with G
 - after each placement the loop is turned so that the panel's normal points away from the body's axis
   ("autonorm": the outside of the fabric faces out);
 - on assembly the first vertex becomes the pivot and the translation carries its exact 3D position.
-Interfaces and inner stitches are lists of indices into `edges`; a loop reversal renumbers them.
+Interfaces and inner stitches refer to edges by key (`Edge.key`), so they survive moves, reversals and splits.
 """
 
 from __future__ import annotations
@@ -16,7 +16,8 @@ import numpy as np
 from service.pattern import curves
 from service.pattern.placement import matrix_to_euler
 
-from .edges import Edge
+from .edges import Edge, split_by_length
+from .interfaces import Interface
 
 NORMAL_SAMPLES = 8  # points per curve when the loop's orientation is taken from its outline
 
@@ -28,8 +29,8 @@ class PanelDraft:
         self.label = label
         self.translation = np.zeros(3)
         self.rotation = np.eye(3)
-        self.interfaces: dict[str, list[int]] = {}
-        self.inner_stitches: list[tuple[int, int]] = []
+        self.interfaces: dict[str, Interface] = {}
+        self.inner_stitches: list[tuple[int, int]] = []  # (edge key, edge key): darts sewn shut
 
     # --- geometry -------------------------------------------------------------------------------------
     def vertices(self) -> np.ndarray:
@@ -44,8 +45,32 @@ class PanelDraft:
         """World normal of the fabric's face: +z of the panel frame for a counterclockwise loop."""
         return self.rotation @ np.array([0.0, 0.0, 1.0 if self.signed_area() > 0 else -1.0])
 
-    def index(self, edge: Edge) -> int:
-        return next(k for k, e in enumerate(self.edges) if e is edge)
+    def index(self, key: int) -> int:
+        return next(k for k, e in enumerate(self.edges) if e.key == key)
+
+    def edge(self, key: int) -> Edge:
+        return self.edges[self.index(key)]
+
+    def interface(self, edges: list[Edge], ruffle: float | list[float] = 1.0) -> Interface:
+        return Interface.of(self, edges, ruffle)
+
+    def split_edge(self, key: int, fractions) -> list[Edge]:
+        """Replace an edge of the loop by its pieces (by length, in the edge's direction)."""
+        k = self.index(key)
+        pieces = split_by_length(self.edges[k], fractions)
+        self.edges[k:k + 1] = pieces
+        return pieces
+
+    def relabel(self, key: int, label: str) -> None:
+        k = self.index(key)
+        self.edges[k] = self.edges[k].labelled(label)
+
+    def to_world(self, points_2d: np.ndarray) -> np.ndarray:
+        return points_2d @ self.rotation[:, :2].T + self.translation  # (m, 3)
+
+    def bbox_3d(self) -> tuple[np.ndarray, np.ndarray]:
+        points = self.to_world(np.concatenate([e.linearized() for e in self.edges]))
+        return points.min(axis=0), points.max(axis=0)
 
     # --- placement ------------------------------------------------------------------------------------
     def shift_pivot(self, point: np.ndarray) -> None:
@@ -67,16 +92,24 @@ class PanelDraft:
         self.autonorm()
         return self
 
+    def translate_by(self, delta) -> "PanelDraft":
+        return self.translate_to(self.translation + np.asarray(delta, dtype=np.float64))
+
+    def center_x(self) -> "PanelDraft":
+        """Put the panel's centre on the body's axis: the mean of each edge's start and 3 inner points."""
+        quarters = np.array([0.0, 0.25, 0.5, 0.75])[:, None]
+        points = np.concatenate([e.points(4)[:-1] if len(e.controls) else e.start + quarters * (e.end - e.start)
+                                 for e in self.edges])
+        self.translation = self.translation.copy()
+        self.translation[0] -= self.to_world(points.mean(axis=0)[None])[0, 0]
+        return self
+
     def autonorm(self) -> None:
         if float(self.normal() @ self.translation) < 0:
             self.reverse_loop()
 
     def reverse_loop(self) -> None:
-        n = len(self.edges)
         self.edges = [e.reversed() for e in reversed(self.edges)]
-        flip = lambda k: n - 1 - k  # noqa: E731
-        self.interfaces = {name: [flip(k) for k in ids] for name, ids in self.interfaces.items()}
-        self.inner_stitches = [(flip(a), flip(b)) for a, b in self.inner_stitches]
 
     # --- output ---------------------------------------------------------------------------------------
     def assembly(self) -> dict:

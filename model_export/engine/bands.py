@@ -1,0 +1,61 @@
+"""Waistbands: a straight band of two rectangles, front and back, sized to the body where it sits."""
+
+from __future__ import annotations
+
+from .component import Component, lerp
+from .edges import polyline
+from .interfaces import Interface
+from .panel import PanelDraft
+
+BAND_FRONT_Z, BAND_BACK_Z = 20.0, -15.0
+
+
+def band_panel(name: str, width: float, depth: float, match: float | None = None) -> PanelDraft:
+    """A rectangle `width` around the body and `depth` tall; `match`: the body length its long sides sew to."""
+    loop = polyline([0, 0], [0, depth], [width, depth], [width, 0], [0, 0])
+    panel = PanelDraft(name, loop, label="body")
+    ruffle = width / match if match else 1.0
+    panel.interfaces = {
+        "right": panel.interface([loop[0]]),
+        "top": panel.interface([loop[1]], ruffle).reverse(True),
+        "left": panel.interface([loop[2]]),
+        "bottom": panel.interface([loop[3]], ruffle),
+    }
+    panel.top_center_pivot()
+    panel.center_x()
+    return panel
+
+
+def band_girths(body: dict, design: dict, rise: float) -> dict:
+    """The band's girths at its top and bottom lines and the back's shares of them; its depth in cm.
+
+    The band sits on top of a lower garment of the given rise: from that line up by its width (a share of
+    the waist-to-hip depth), never above the natural waist."""
+    d = design["waistband"]
+    waist, hips = d["waist"] * body["waist"], d["waist"] * body["hips"]
+    waist_back, hips_back = body["waist_back_width"] / body["waist"], body["hip_back_width"] / body["hips"]
+    width = d["width"]
+    rise = min(rise, 1 - width)
+    return {
+        "top": lerp(hips, waist, rise + width), "top_back": lerp(hips_back, waist_back, rise + width),
+        "bottom": lerp(hips, waist, rise), "bottom_back": lerp(hips_back, waist_back, rise),
+        "depth": width * body["hips_line"],
+    }
+
+
+def straight_waistband(body: dict, design: dict, rise: float = 1.0) -> Component:
+    g = band_girths(body, design, rise)
+    back_width = g["top"] * g["top_back"]
+    front = band_panel("wb_front", g["top"] - back_width, g["depth"], body["waist"] - body["waist_back_width"])
+    back = band_panel("wb_back", back_width, g["depth"], body["waist_back_width"])
+    front.translate_by([0, body["_waist_level"], BAND_FRONT_Z])
+    back.translate_by([0, body["_waist_level"], BAND_BACK_Z])
+    band = Component([front, back], rise=rise)
+    band.sew(front.interfaces["right"], back.interfaces["right"])
+    band.sew(front.interfaces["left"], back.interfaces["left"])
+    band.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
+                       "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
+    return band
+
+
+BANDS = {"StraightWB": straight_waistband}

@@ -1,0 +1,49 @@
+"""A garment part made of panels (a skirt, a waistband): its seams, its outer interfaces, its placement."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .interfaces import Interface, Seam
+from .panel import PanelDraft
+
+
+class UnsupportedDesign(ValueError):
+    """A design this engine has no program for yet (reported and counted, never emitted)."""
+
+
+class ImpossibleDesign(ValueError):
+    """A design whose numbers give no sewable pattern on this body (rejected and counted)."""
+
+
+def lerp(a: float, b: float, factor: float) -> float:
+    return a + (b - a) * factor
+
+
+@dataclass
+class Component:
+    panels: list[PanelDraft]
+    interfaces: dict[str, Interface] = field(default_factory=dict)  # "top", "bottom": where other parts attach
+    seams: list[Seam] = field(default_factory=list)
+    rise: float = 1.0  # where its waist sits (1: natural waist, 0: hip line); bands above follow it
+
+    def sew(self, first: Interface, second: Interface) -> None:
+        self.seams.append(Seam(first, second))
+
+    def translate_by(self, delta) -> None:
+        for panel in self.panels:
+            panel.translate_by(delta)
+
+    def bbox_3d(self) -> tuple[np.ndarray, np.ndarray]:
+        boxes = [p.bbox_3d() for p in self.panels]
+        return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+    def place_by_interface(self, own: Interface, other: Interface, gap: float) -> None:
+        """Move the part so that the centre of `own` sits `gap` cm from the centre of `other`, on the side where
+        `own` lies from the part's centre (a skirt's top: above it)."""
+        lo, hi = self.bbox_3d()
+        own_center = own.bbox_center()
+        direction = own_center - (lo + hi) / 2
+        self.translate_by(other.bbox_center() - (own_center + gap * direction / np.linalg.norm(direction)))

@@ -1,0 +1,134 @@
+"""Interfaces (the edges of one or more panels that a seam joins, in order) and seams between two of them.
+
+Two interfaces with different breakdowns (a waistband's two bottom edges against a skirt's top cut by darts)
+are made to match before they are sewn: each side is split where the other has a vertex, measured as shares
+of the interface's *projected* length -- an edge gathered by a ruffle factor r counts 1/r of its length. This
+is GarmentCode's rule, and it is what gives a waistband's bottom as many edges as the skirt top below it.
+
+Interfaces change in place (reversal, flipping, splits), as a seam changes the panels it sews.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .edges import Edge
+
+
+class MatchError(ValueError):
+    """Two interfaces that cannot be broken down to match."""
+
+
+@dataclass
+class InterfaceEdge:
+    panel: "PanelDraft"  # noqa: F821  (engine.panel imports this module)
+    key: int
+    flipped: bool = False  # runs against the interface's direction
+    ruffle: float = 1.0  # gathering: the edge's length is `ruffle` times what it is sewn to
+
+    @property
+    def edge(self) -> Edge:
+        return self.panel.edge(self.key)
+
+
+class Interface:
+    def __init__(self, items: list[InterfaceEdge]) -> None:
+        self.items = list(items)
+
+    @classmethod
+    def of(cls, panel, edges: list[Edge], ruffle: float | list[float] = 1.0) -> "Interface":
+        ruffles = ruffle if isinstance(ruffle, list) else [ruffle] * len(edges)
+        return cls([InterfaceEdge(panel, e.key, False, r) for e, r in zip(edges, ruffles)])
+
+    @classmethod
+    def joined(cls, *interfaces: "Interface") -> "Interface":
+        """One interface running through the given ones in order (their items copied)."""
+        return cls([InterfaceEdge(i.panel, i.key, i.flipped, i.ruffle) for inter in interfaces for i in inter.items])
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def edges(self) -> list[Edge]:
+        return [item.edge for item in self.items]
+
+    def projected_lengths(self) -> np.ndarray:
+        return np.array([item.edge.length() / (item.ruffle if abs(item.ruffle - 1) >= 1e-3 else 1.0)
+                         for item in self.items])
+
+    def fractions(self) -> np.ndarray:
+        lengths = self.projected_lengths()
+        return lengths / lengths.sum()
+
+    def reverse(self, with_edge_direction: bool = False) -> "Interface":
+        self.items.reverse()
+        if with_edge_direction:
+            self.flip_edges()
+        return self
+
+    def flip_edges(self) -> "Interface":
+        for item in self.items:
+            item.flipped = not item.flipped
+        return self
+
+    def label(self, label: str) -> None:
+        for item in self.items:
+            item.panel.relabel(item.key, label)
+
+    def points_3d(self) -> np.ndarray:
+        """Points of the linearized edges in world coordinates (m, 3)."""
+        return np.concatenate([item.panel.to_world(item.edge.linearized()) for item in self.items])
+
+    def bbox_center(self) -> np.ndarray:
+        points = self.points_3d()
+        return (points.min(axis=0) + points.max(axis=0)) / 2
+
+    def split_at_fractions(self, targets: np.ndarray, tol: float) -> None:
+        """Add vertices where the running sums of `targets` (shares of the projected length) fall inside edges."""
+        fractions = self.fractions()
+        k = t = 0
+        covered, covered_target = 0.0, 0.0
+        while k < len(self.items) and t < len(targets):
+            next_covered = min(covered + fractions[k], 1.0)
+            next_target = min(covered_target + targets[t], 1.0)
+            if abs(next_covered - next_target) < tol:  # a vertex is already there
+                k, t = k + 1, t + 1
+                covered, covered_target = next_covered, next_target
+            elif next_covered < next_target:
+                k += 1
+                covered = next_covered
+            else:
+                item = self.items[k]
+                share = (fractions[k] - (next_covered - next_target)) / fractions[k]
+                if item.flipped:
+                    share = 1 - share
+                pieces = item.panel.split_edge(item.key, [share, 1 - share])
+                new_items = [InterfaceEdge(item.panel, p.key, item.flipped, item.ruffle) for p in pieces]
+                if item.flipped:
+                    new_items.reverse()
+                self.items[k:k + 1] = new_items
+                fractions = self.fractions()
+                covered += fractions[k]
+                covered_target = next_target
+                k, t = k + 1, t + 1
+        if t != len(targets):
+            raise MatchError("the interfaces cannot be split to match")
+
+
+class Seam:
+    """A stitching rule: two interfaces sewn edge to edge, matched first where their breakdowns differ."""
+
+    MATCH_TOLERANCE = 0.05
+
+    def __init__(self, first: Interface, second: Interface) -> None:
+        self.first, self.second = first, second
+        f1, f2 = first.fractions(), second.fractions()
+        if not (len(first) == len(second) and np.allclose(f1, f2, atol=self.MATCH_TOLERANCE)):
+            tol = min(1e-2, min(f1.min(), f2.min()) / 2)
+            first.split_at_fractions(f2, tol)
+            second.split_at_fractions(f1, tol)
+
+    def pairs(self) -> list[tuple[tuple[str, int], tuple[str, int]]]:
+        """((panel, edge key), (panel, edge key)) per stitch, in order."""
+        return [((a.panel.name, a.key), (b.panel.name, b.key)) for a, b in zip(self.first.items, self.second.items)]
