@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .circle_skirts import sector_from_widths
 from .component import Component, lerp
 from .edges import polyline
 from .interfaces import Interface
@@ -48,6 +49,21 @@ def straight_waistband(body: dict, design: dict, rise: float = 1.0) -> Component
     back_width = g["top"] * g["top_back"]
     front = band_panel("wb_front", g["top"] - back_width, g["depth"], body["waist"] - body["waist_back_width"])
     back = band_panel("wb_back", back_width, g["depth"], body["waist_back_width"])
+    return _band(body, front, back, rise)
+
+
+def fitted_waistband(body: dict, design: dict, rise: float = 1.0) -> Component:
+    """A yoke: two ring sectors whose arcs follow the body's girths at the band's top and bottom lines."""
+    g = band_girths(body, design, rise)
+    front_match, back_match = body["waist"] - body["waist_back_width"], body["waist_back_width"]
+    front = sector_from_widths("wb_front", g["depth"], g["top"] * (1 - g["top_back"]), g["bottom"] * (1 - g["bottom_back"]),
+                               label="body", top_match=front_match, bottom_match=front_match)
+    back = sector_from_widths("wb_back", g["depth"], g["top"] * g["top_back"], g["bottom"] * g["bottom_back"],
+                              label="body", top_match=back_match, bottom_match=back_match)
+    return _band(body, front, back, rise)
+
+
+def _band(body: dict, front: PanelDraft, back: PanelDraft, rise: float) -> Component:
     front.translate_by([0, body["_waist_level"], BAND_FRONT_Z])
     back.translate_by([0, body["_waist_level"], BAND_BACK_Z])
     band = Component([front, back], rise=rise)
@@ -58,4 +74,4 @@ def straight_waistband(body: dict, design: dict, rise: float = 1.0) -> Component
     return band
 
 
-BANDS = {"StraightWB": straight_waistband}
+BANDS = {"StraightWB": straight_waistband, "FittedWB": fitted_waistband}

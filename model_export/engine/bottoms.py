@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .component import Component, lerp
-from .component import UnsupportedDesign
+from .component import Component, UnsupportedDesign, rise_measurements
 from .edges import Edge, curve_from_tangent, insert_v, line, split_by_length
 from .interfaces import Interface
 from .panel import PanelDraft
@@ -21,12 +20,6 @@ from .panel import PanelDraft
 FRONT_Z, BACK_Z = 25.0, -20.0  # cm in front of / behind the body axis where skirt panels are laid out
 SLIT_WIDTH_CM = 2.0  # opening of a front or back slit at the hem
 MIN_SKIRT_LENGTH_CM = 5.0
-
-
-def rise_measurements(body: dict, rise: float) -> tuple[float, float, float]:
-    """(waist, hip depth, back waist) at a waistline lowered by `rise` (1: natural waist, 0: hip line)."""
-    return (lerp(body["hips"], body["waist"], rise), rise * body["hips_line"],
-            lerp(body["hip_back_width"], body["waist_back_width"], rise))
 
 
 # ------------------------------------------------------------------------------------------------------
@@ -195,6 +188,3 @@ def skirt2(body: dict, design: dict, rise: float | None = None) -> Component:
     skirt.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
                         "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
     return skirt
-
-
-BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2}

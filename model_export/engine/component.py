@@ -22,6 +22,12 @@ def lerp(a: float, b: float, factor: float) -> float:
     return a + (b - a) * factor
 
 
+def rise_measurements(body: dict, rise: float) -> tuple[float, float, float]:
+    """(waist, hip depth, back waist) at a waistline lowered by `rise` (1: natural waist, 0: hip line)."""
+    return (lerp(body["hips"], body["waist"], rise), rise * body["hips_line"],
+            lerp(body["hip_back_width"], body["waist_back_width"], rise))
+
+
 @dataclass
 class Component:
     panels: list[PanelDraft]

@@ -1,6 +1,7 @@
 """Panel edges for the garment engine, as small value objects over numpy points (units: cm).
 
-An edge holds absolute 2D points: its start, its end and, for a Bezier curve, its control points. Programs
+An edge holds absolute 2D points: its start, its end and, for a Bezier curve, its control points, for a
+circular arc the arc's middle point (which, like control points, moves, turns and scales with the edge). Programs
 build loops of edges in one panel frame, so moving a panel moves points, never curvature. The JSON form
 (relative control points, `service.pattern.curves` convention) is produced only on assembly.
 
@@ -30,38 +31,50 @@ def new_key() -> int:
 
 @dataclass(frozen=True, eq=False)  # eq=False: numpy fields; edges are told apart by identity
 class Edge:
-    """A straight edge (no controls) or a quadratic/cubic Bezier (1 or 2 absolute control points)."""
+    """A straight edge (no controls), a quadratic/cubic Bezier (1 or 2 absolute control points), or a circular
+    arc (`arc`; its one control is the point halfway along the arc)."""
 
     start: np.ndarray  # (2,)
     end: np.ndarray  # (2,)
     controls: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # (k, 2), k in {0, 1, 2}
     label: str = ""
+    arc: bool = False
     # Which logical edge this is: kept when the edge is moved, reversed or labelled, new for each piece of a
     # split. Interfaces and stitches refer to edges by key, so they survive every change of the loop.
     key: int = field(default_factory=new_key)
 
     @property
     def curve_type(self) -> str:
+        if self.arc:
+            return curves.CIRCLE
         return (curves.STRAIGHT, curves.QUADRATIC, curves.CUBIC)[len(self.controls)]
 
+    @property
+    def straight(self) -> bool:
+        return not len(self.controls)
+
     def relative_params(self) -> list:
-        """The JSON curvature params: [[t, s]] or [[t1, s1], [t2, s2]] relative to start -> end."""
+        """The JSON curvature params: [[t, s]] or [[t1, s1], [t2, s2]] relative to start -> end, or for an arc
+        [radius, large_arc, right]."""
+        if self.arc:
+            radius, large_arc, right = curves.circle_from_points(self.start, self.end, self.controls[0])
+            return [radius, int(large_arc), int(right)]
         return curves.absolute_to_relative(self.start, self.end, self.controls).tolist()
 
     def points(self, n: int = LENGTH_SAMPLES) -> np.ndarray:
         """Points along the edge (m, 2), start and end included."""
-        params = self.relative_params() if len(self.controls) else None
+        params = None if self.straight else self.relative_params()
         return curves.sample_edge(self.start, self.end, self.curve_type, params, n)
 
     def linearized(self) -> np.ndarray:
         """Start, LINEAR_INSIDE evenly spaced curve points (curves only), end: (m, 2)."""
-        if not len(self.controls):
+        if self.straight:
             return np.stack([self.start, self.end])
         return self.points(LINEAR_INSIDE + 1)
 
     def length(self) -> float:
-        if not len(self.controls):
-            return float(np.hypot(*(self.end - self.start)))
+        if self.straight or self.arc:
+            return curves.edge_length(self.start, self.end, self.curve_type, None if self.straight else self.relative_params())
         return float(np.sum(np.hypot(*np.diff(self.points(), axis=0).T)))
 
     def reversed(self) -> "Edge":
@@ -86,6 +99,33 @@ def polyline(*points) -> list[Edge]:
 def quadratic(start, end, control) -> Edge:
     return Edge(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64),
                 np.asarray(control, dtype=np.float64).reshape(1, 2))
+
+
+def arc_from_radius(start, end, radius: float, large_arc: bool = False, right: bool = True) -> Edge:
+    """The circular arc of `radius` from start to end; `right`: it bulges to the right of start -> end."""
+    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
+    chord = float(np.hypot(*(end - start)))
+    to_center = np.sqrt(max(radius**2 - chord**2 / 4, 0.0))
+    sagitta = radius + to_center if large_arc else radius - to_center  # chord middle -> arc middle
+    left = curves.left_normal(end - start) / chord
+    middle = (start + end) / 2 + (-sagitta if right else sagitta) * left
+    return Edge(start, end, middle[None], arc=True)
+
+
+def arc_through(start, end, point) -> Edge:
+    """The circular arc from start to end through `point`."""
+    start, end, point = (np.asarray(v, dtype=np.float64) for v in (start, end, point))
+    radius, large_arc, right = curves.circle_from_points(start, end, point)
+    return arc_from_radius(start, end, radius, large_arc, right)
+
+
+def arc_point(edge: Edge, fraction: float) -> np.ndarray:
+    """The point at `fraction` of an arc's length (its parameter: arcs run at constant speed)."""
+    radius, large_arc, right = edge.relative_params()
+    center, a0, sweep = curves.circle_arc_angles(edge.start, edge.end, radius, bool(large_arc), bool(right))
+    r = float(np.hypot(*(edge.start - center)))
+    angle = a0 + sweep * fraction
+    return center + r * np.array([np.cos(angle), np.sin(angle)])
 
 
 def curve_from_tangent(start, end, *, start_tangent=None, end_tangent=None, guess=(0.5, 0.0)) -> Edge:
@@ -129,7 +169,9 @@ def _bezier_crop(polygon: np.ndarray, t0: float, t1: float) -> np.ndarray:
 def split_by_length(edge: Edge, fractions) -> list[Edge]:
     """The edge cut into consecutive pieces whose lengths are the given fractions (summing to 1) of its length."""
     cumulative = np.cumsum(np.asarray(fractions, dtype=np.float64))[:-1]
-    if not len(edge.controls):
+    if edge.arc:
+        return sub_arcs(edge, [0.0, *cumulative.tolist(), 1.0])
+    if edge.straight:
         cuts = [edge.start + f * (edge.end - edge.start) for f in cumulative]
         points = [edge.start, *cuts, edge.end]
         return [replace(edge, start=a, end=b, key=new_key()) for a, b in zip(points[:-1], points[1:])]
@@ -150,24 +192,45 @@ def split_by_length(edge: Edge, fractions) -> list[Edge]:
     return pieces
 
 
+def sub_arcs(edge: Edge, bounds: list[float]) -> list[Edge]:
+    """The arc between consecutive fractions of its length (0 and 1 are its own ends): arcs of the same circle."""
+    points = [edge.start if f <= 0 else edge.end if f >= 1 else arc_point(edge, f) for f in bounds]
+    middles = [arc_point(edge, (a + b) / 2) for a, b in zip(bounds[:-1], bounds[1:])]
+    return [replace(edge, start=a, end=b, controls=m[None], key=new_key())
+            for a, b, m in zip(points[:-1], points[1:], middles)]
+
+
 def right_normal(edge: Edge) -> np.ndarray:
     """Unit vector to the right of start -> end, (dy, -dx) / length."""
     d = edge.end - edge.start
     return np.array([d[1], -d[0]]) / np.hypot(*d)
 
 
-def insert_v(edge: Edge, center: float, width: float, depth: float) -> tuple[list[Edge], list[Edge]]:
-    """A V (dart or slit) cut into a straight edge at distance `center` from its start, opening `width` wide and
-    reaching `depth` to the right of the edge: (the edge's pieces in order, the two legs of the V)."""
-    if len(edge.controls):
-        raise ValueError("insert_v cuts only straight edges")
-    u = (edge.end - edge.start) / edge.length()
-    left_end = edge.start + (center - width / 2) * u
-    right_start = edge.start + (center + width / 2) * u
-    tip = edge.start + center * u + depth * right_normal(edge)
-    legs = [line(left_end, tip), line(tip, right_start)]
-    pieces = [replace(edge, end=left_end, key=new_key())] if center - width / 2 > MIN_PIECE_CM else []
+def insert_v(edge: Edge, center: float, width: float, depth: float, right: bool = True) -> tuple[list[Edge], list[Edge]]:
+    """A V (dart, slit or cut) into a straight edge or an arc at distance `center` along it: its opening is a
+    chord `width` wide, its tip `depth` from the chord's middle to the right (or left) of the edge's direction.
+    Returns (the edge's pieces in order, the two legs of the V)."""
+    length = edge.length()
+    if edge.straight:
+        u = (edge.end - edge.start) / length
+        first, second = edge.start + (center - width / 2) * u, edge.start + (center + width / 2) * u
+        bounds = ((center - width / 2) / length, (center + width / 2) / length)
+    elif edge.arc:
+        radius = edge.relative_params()[0]
+        half = np.arcsin(min(width / (2 * radius), 1.0)) * radius / length  # half the opening, as a share of the arc
+        bounds = (center / length - half, center / length + half)
+        first, second = arc_point(edge, bounds[0]), arc_point(edge, bounds[1])
+    else:
+        raise ValueError("insert_v cuts straight edges and arcs")
+    opening = line(first, second)
+    tip = (first + second) / 2 + (depth if right else -depth) * right_normal(opening)
+    legs = [line(first, tip), line(tip, second)]
+    pieces = []
+    if bounds[0] * length > MIN_PIECE_CM:
+        piece = sub_arcs(edge, [0.0, bounds[0]])[0] if edge.arc else edge
+        pieces.append(replace(piece, end=first, key=new_key()))
     pieces += legs
-    if edge.length() - (center + width / 2) > MIN_PIECE_CM:
-        pieces.append(replace(edge, start=right_start, key=new_key()))
+    if (1 - bounds[1]) * length > MIN_PIECE_CM:
+        piece = sub_arcs(edge, [bounds[1], 1.0])[0] if edge.arc else edge
+        pieces.append(replace(piece, start=second, key=new_key()))
     return pieces, legs

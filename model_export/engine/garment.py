@@ -14,7 +14,8 @@ from service.pattern.spec import parse_specification
 from service.pattern.validation import validate_specification
 
 from .bands import BANDS
-from .bottoms import BOTTOMS
+from .bottoms import pencil_skirt, skirt2
+from .circle_skirts import asymmetric_skirt_circle, skirt_circle
 from .component import Component, ImpossibleDesign, UnsupportedDesign
 from .interfaces import MatchError, Seam
 
@@ -40,6 +41,8 @@ def complete_body(body: Mapping[str, Any]) -> dict:
     return {**derived_values(tree), **tree}
 
 
+BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2, "SkirtCircle": skirt_circle,
+           "AsymmSkirtCircle": asymmetric_skirt_circle}
 BELT_GAP_CM = 5.0  # how far below a waistband its skirt is laid out before sewing
 
 

@@ -98,7 +98,7 @@ class PanelDraft:
     def center_x(self) -> "PanelDraft":
         """Put the panel's centre on the body's axis: the mean of each edge's start and 3 inner points."""
         quarters = np.array([0.0, 0.25, 0.5, 0.75])[:, None]
-        points = np.concatenate([e.points(4)[:-1] if len(e.controls) else e.start + quarters * (e.end - e.start)
+        points = np.concatenate([e.points(4)[:-1] if not e.straight else e.start + quarters * (e.end - e.start)
                                  for e in self.edges])
         self.translation = self.translation.copy()
         self.translation[0] -= self.to_world(points.mean(axis=0)[None])[0, 0]
