@@ -18,7 +18,7 @@ import numpy as np
 
 from service.pattern import curves
 
-MIN_PIECE_CM = 1e-2  # a V this close to an end of its edge starts or ends there, leaving no sliver
+END_SNAP = 1e-2  # a V opening this close to an end of its edge (a share of the edge) starts or ends there
 LENGTH_SAMPLES = 256  # polyline points per curve for lengths and splits by length (error << 1 mm)
 LINEAR_INSIDE = 9  # inner points of a curve where GarmentCode takes bounding boxes of linearized edges
 
@@ -209,7 +209,10 @@ def right_normal(edge: Edge) -> np.ndarray:
 def insert_v(edge: Edge, center: float, width: float, depth: float, right: bool = True) -> tuple[list[Edge], list[Edge]]:
     """A V (dart, slit or cut) into a straight edge or an arc at distance `center` along it: its opening is a
     chord `width` wide, its tip `depth` from the chord's middle to the right (or left) of the edge's direction.
-    Returns (the edge's pieces in order, the two legs of the V)."""
+    Returns (the edge's pieces in order, the two legs of the V).
+
+    A V that opens within END_SNAP of an end of the edge (a share of the edge, as GarmentCode's tolerance)
+    starts or ends exactly there, leaving no sliver; the V keeps its shape, turned to the snapped opening."""
     length = edge.length()
     if edge.straight:
         u = (edge.end - edge.start) / length
@@ -222,15 +225,18 @@ def insert_v(edge: Edge, center: float, width: float, depth: float, right: bool 
         first, second = arc_point(edge, bounds[0]), arc_point(edge, bounds[1])
     else:
         raise ValueError("insert_v cuts straight edges and arcs")
-    opening = line(first, second)
-    tip = (first + second) / 2 + (depth if right else -depth) * right_normal(opening)
+    at_start, at_end = bounds[0] <= END_SNAP, bounds[1] >= 1 - END_SNAP
+    first = edge.start if at_start else first
+    second = edge.end if at_end else second
+    direction = line(first, second)
+    tip = first + width / 2 * (second - first) / direction.length() + (depth if right else -depth) * right_normal(direction)
     legs = [line(first, tip), line(tip, second)]
     pieces = []
-    if bounds[0] * length > MIN_PIECE_CM:
+    if not at_start:
         piece = sub_arcs(edge, [0.0, bounds[0]])[0] if edge.arc else edge
         pieces.append(replace(piece, end=first, key=new_key()))
     pieces += legs
-    if (1 - bounds[1]) * length > MIN_PIECE_CM:
+    if not at_end:
         piece = sub_arcs(edge, [bounds[1], 1.0])[0] if edge.arc else edge
         pieces.append(replace(piece, start=second, key=new_key()))
     return pieces, legs
