@@ -112,23 +112,30 @@ def _top_darts(top: Edge, dart_width: float, dart_depth: float, position: float,
     return pieces, darts
 
 
-def pencil_skirt(body: dict, design: dict, rise: float | None = None, slits: bool = True) -> Component:
-    """`slits`: False leaves out every slit (a godet skirt puts its inserts into the hem instead)."""
+def skirt_names(tag: str) -> tuple[str, str]:
+    return (f"skirt_front_{tag}", f"skirt_back_{tag}") if tag else ("skirt_front", "skirt_back")
+
+
+def pencil_skirt(body: dict, design: dict, rise: float | None = None, *, length: float | None = None,
+                 slits: bool = True, tag: str = "", top_ruffles: bool = True) -> Component:
+    """`slits`: False leaves out every slit (a godet skirt puts its inserts into the hem instead); `length`:
+    from the waist, instead of the design's share of the leg; `tag` names a tier of a tiered skirt."""
     d = design["pencil-skirt"]
     if d.get("style_side_cut"):
         raise UnsupportedDesign("pencil-skirt.style_side_cut (decorative side cut-outs) has no program yet")
     rise = d["rise"] if rise is None else rise
     waist, hips_depth, back_waist = rise_measurements(body, rise)
-    length = d["length"] * body["_leg_length"]
+    length = d["length"] * body["_leg_length"] if length is None else length - hips_depth
+    front_name, back_name = skirt_names(tag)
     slit = (lambda name: d[name]) if slits else (lambda name: 0.0)  # noqa: E731
     side_slits = {"left_slit": slit("left_slit"), "right_slit": slit("right_slit")}
     front = fitted_skirt_panel(
-        "skirt_front", body, d, waist=(waist - back_waist) / 2, hips=(body["hips"] - body["hip_back_width"]) / 2,
+        front_name, body, d, waist=(waist - back_waist) / 2, hips=(body["hips"] - body["hip_back_width"]) / 2,
         hips_depth=hips_depth, length=length, dart_position=body["bust_points"] / 2, dart_frac=0.8,
         top_match=body["waist"] - body["waist_back_width"], slit=slit("front_slit"), **side_slits,
     ).translate_to([0, body["_waist_level"], FRONT_Z])
     back = fitted_skirt_panel(
-        "skirt_back", body, d, waist=back_waist / 2, hips=body["hip_back_width"] / 2, hips_depth=hips_depth,
+        back_name, body, d, waist=back_waist / 2, hips=body["hip_back_width"] / 2, hips_depth=hips_depth,
         length=length, hipline_ext=1.05, dart_position=body["bum_points"] / 2, dart_frac=0.85, double_dart=True,
         top_match=body["waist_back_width"], slit=slit("back_slit"), **side_slits,
     ).translate_to([0, body["_waist_level"], BACK_Z])
@@ -139,6 +146,7 @@ def pencil_skirt(body: dict, design: dict, rise: float | None = None, slits: boo
         # Around the waist: the front left to right, then the back right to left.
         "top": Interface.joined(front.interfaces["top"].flip_edges(), back.interfaces["top"].reverse(True)),
         "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
+        "bottom_b": Interface.joined(back.interfaces["bottom"]),
     }
     return skirt
 
@@ -174,19 +182,23 @@ def skirt_panel(name: str, *, waist_length: float, length: float, ruffles: float
     return panel
 
 
-def skirt2(body: dict, design: dict, rise: float | None = None, slits: bool = True) -> Component:
+def skirt2(body: dict, design: dict, rise: float | None = None, *, length: float | None = None,
+           slits: bool = True, tag: str = "", top_ruffles: bool = True) -> Component:
     d = design["skirt"]
     rise = d["rise"] if rise is None else rise
     waist, hip_line, back_waist = rise_measurements(body, rise)
-    length = max(hip_line + d["length"] * body["_leg_length"], MIN_SKIRT_LENGTH_CM)
-    shared = {"length": length, "ruffles": d["ruffle"], "flare": d["flare"], "bottom_cut": d["bottom_cut"] * d["length"] if slits else 0.0}
-    front = skirt_panel("skirt_front", waist_length=waist - back_waist, top_match=body["waist"] - body["waist_back_width"],
+    length = max(hip_line + d["length"] * body["_leg_length"] if length is None else length, MIN_SKIRT_LENGTH_CM)
+    shared = {"length": length, "ruffles": d["ruffle"] if top_ruffles else 1.0, "flare": d["flare"],
+              "bottom_cut": d["bottom_cut"] * d["length"] if slits else 0.0}
+    front_name, back_name = skirt_names(tag)
+    front = skirt_panel(front_name, waist_length=waist - back_waist, top_match=body["waist"] - body["waist_back_width"],
                         **shared).translate_to([0, body["_waist_level"], FRONT_Z])
-    back = skirt_panel("skirt_back", waist_length=back_waist, top_match=body["waist_back_width"],
+    back = skirt_panel(back_name, waist_length=back_waist, top_match=body["waist_back_width"],
                        **shared).translate_to([0, body["_waist_level"], BACK_Z])
     skirt = Component([front, back], rise=rise)
     skirt.sew(front.interfaces["right"], back.interfaces["right"])
     skirt.sew(front.interfaces["left"], back.interfaces["left"])
     skirt.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
-                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
+                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
+                        "bottom_b": Interface.joined(back.interfaces["bottom"])}
     return skirt

@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .bottoms import skirt_names
 from .component import Component, rise_measurements
 from .edges import arc_from_radius, arc_through, insert_v, line
 from .interfaces import Interface
@@ -63,32 +64,35 @@ def asymmetric_half_panel(name: str, top_radius: float, length_middle: float, le
     return _ring_panel(name, top, side, hem, "leg", top_match, None)
 
 
-def circle_skirt(body: dict, design: dict, rise: float | None = None, asymmetric: bool = False) -> Component:
+def circle_skirt(body: dict, design: dict, rise: float | None = None, *, asymmetric: bool = False,
+                 length: float | None = None, slits: bool = True, tag: str = "", top_ruffles: bool = True) -> Component:
     d = design["flare-skirt"]
     rise = d["rise"] if rise is None else rise
     waist, hips_depth, _ = rise_measurements(body, rise)
-    length = max(hips_depth + d["length"] * body["_leg_length"], MIN_SKIRT_LENGTH_CM)
+    length = max(hips_depth + d["length"] * body["_leg_length"] if length is None else length, MIN_SKIRT_LENGTH_CM)
+    front_name, back_name = skirt_names(tag)
     front_match, back_match = body["waist"] - body["waist_back_width"], body["waist_back_width"]
     if not asymmetric:
-        front = sector_from_suns("skirt_front", length, waist / 2, d["suns"] / 2, top_match=front_match)
-        back = sector_from_suns("skirt_back", length, waist / 2, d["suns"] / 2, top_match=back_match)
+        front = sector_from_suns(front_name, length, waist / 2, d["suns"] / 2, top_match=front_match)
+        back = sector_from_suns(back_name, length, waist / 2, d["suns"] / 2, top_match=back_match)
     else:  # only a full circle (1 sun): the hem circle moves back, the front gets shorter
         radius = waist / 2 / np.pi
         front_length = d["asymm"]["front_length"] * length
         total = radius * 2 + length + front_length  # the hem circle's diameter
         offset = total / 2 - front_length - radius  # its centre behind the waist's
         side_length = np.sqrt((total / 2) ** 2 - offset**2) - radius
-        front = asymmetric_half_panel("skirt_front", radius, front_length, side_length, top_match=front_match)
-        back = asymmetric_half_panel("skirt_back", radius, length, side_length, top_match=back_match)
+        front = asymmetric_half_panel(front_name, radius, front_length, side_length, top_match=front_match)
+        back = asymmetric_half_panel(back_name, radius, length, side_length, top_match=back_match)
     front.translate_by([0, body["_waist_level"], CIRCLE_FRONT_Z])
     back.translate_by([0, body["_waist_level"], CIRCLE_BACK_Z])
-    if d["cut"]["add"]:
+    if d["cut"]["add"] and slits:
         _add_cut(front if d["cut"]["place"] > 0 else back, d["cut"], length)
     skirt = Component([front, back], rise=rise)
     skirt.sew(front.interfaces["right"], back.interfaces["right"])
     skirt.sew(front.interfaces["left"], back.interfaces["left"])
     skirt.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
-                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
+                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
+                        "bottom_b": Interface.joined(back.interfaces["bottom"])}
     return skirt
 
 
@@ -107,9 +111,9 @@ def _add_cut(panel: PanelDraft, cut: dict, skirt_length: float) -> None:
     panel.interfaces["bottom"].items[0:1] = [replace(hem_item, key=p.key) for p in kept]
 
 
-def skirt_circle(body: dict, design: dict, rise: float | None = None) -> Component:
-    return circle_skirt(body, design, rise)
+def skirt_circle(body: dict, design: dict, rise: float | None = None, **options) -> Component:
+    return circle_skirt(body, design, rise, **options)
 
 
-def asymmetric_skirt_circle(body: dict, design: dict, rise: float | None = None) -> Component:
-    return circle_skirt(body, design, rise, asymmetric=True)
+def asymmetric_skirt_circle(body: dict, design: dict, rise: float | None = None, **options) -> Component:
+    return circle_skirt(body, design, rise, asymmetric=True, **options)

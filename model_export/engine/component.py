@@ -42,6 +42,19 @@ class Component:
         for panel in self.panels:
             panel.translate_by(delta)
 
+    def pivot_3d(self) -> np.ndarray:
+        """The middle of the top of the part's bounding box."""
+        lo, hi = self.bbox_3d()
+        return np.array([(lo[0] + hi[0]) / 2, hi[1], (lo[2] + hi[2]) / 2])
+
+    def rotate_by(self, rotation: np.ndarray) -> None:
+        """Turn the whole part about its pivot, keeping its panels where they are relative to each other."""
+        pivot = self.pivot_3d()
+        for panel in self.panels:
+            offset = panel.translation - pivot
+            panel.rotate_by(rotation)
+            panel.translate_by(rotation @ offset - offset)
+
     def bbox_3d(self) -> tuple[np.ndarray, np.ndarray]:
         boxes = [p.bbox_3d() for p in self.panels]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)

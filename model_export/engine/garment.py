@@ -17,6 +17,7 @@ from .bands import BANDS
 from .bottoms import pencil_skirt, skirt2
 from .circle_skirts import asymmetric_skirt_circle, skirt_circle
 from .godets import godet_skirt
+from .levels import skirt_levels
 from .component import Component, ImpossibleDesign, UnsupportedDesign
 from .interfaces import MatchError, Seam
 
@@ -43,7 +44,7 @@ def complete_body(body: Mapping[str, Any]) -> dict:
 
 
 BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2, "SkirtCircle": skirt_circle,
-           "AsymmSkirtCircle": asymmetric_skirt_circle, "GodetSkirt": godet_skirt}
+           "AsymmSkirtCircle": asymmetric_skirt_circle, "GodetSkirt": godet_skirt, "SkirtLevels": skirt_levels}
 BELT_GAP_CM = 5.0  # how far below a waistband its skirt is laid out before sewing
 
 

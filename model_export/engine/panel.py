@@ -95,6 +95,12 @@ class PanelDraft:
     def translate_by(self, delta) -> "PanelDraft":
         return self.translate_to(self.translation + np.asarray(delta, dtype=np.float64))
 
+    def rotate_by(self, rotation: np.ndarray) -> "PanelDraft":
+        """Turn the panel about its pivot (the frame's origin) by a world rotation matrix."""
+        self.rotation = rotation @ self.rotation
+        self.autonorm()
+        return self
+
     def center_x(self) -> "PanelDraft":
         """Put the panel's centre on the body's axis: the mean of each edge's start and 3 inner points."""
         quarters = np.array([0.0, 0.25, 0.5, 0.75])[:, None]
