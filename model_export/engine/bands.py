@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .bottoms import skirt_panel
 from .circle_skirts import sector_from_widths
 from .component import Component, lerp
 from .edges import polyline
@@ -75,3 +76,53 @@ def _band(body: dict, front: PanelDraft, back: PanelDraft, rise: float) -> Compo
 
 
 BANDS = {"StraightWB": straight_waistband, "FittedWB": fitted_waistband}
+
+
+# ------------------------------------------------------------------------------------------------------
+# Cuffs (at the hem of pants and sleeves). `cuff` holds the cuff design with two values the garment sets:
+# `b_width`, the girth it is sewn to (cm), and `cuff_len`, its length (cm).
+# ------------------------------------------------------------------------------------------------------
+
+CUFF_Z = 15.0
+
+
+def _front_back(front: PanelDraft, back: PanelDraft) -> Component:
+    front.translate_by([0, 0, CUFF_Z])
+    back.translate_by([0, 0, -CUFF_Z])
+    cuff = Component([front, back])
+    cuff.sew(front.interfaces["right"], back.interfaces["right"])
+    cuff.sew(front.interfaces["left"], back.interfaces["left"])
+    cuff.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
+                       "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
+    return cuff
+
+
+def cuff_band(tag: str, cuff: dict, length: float | None = None) -> Component:
+    """A straight band: two rectangles, half the girth each."""
+    length = cuff["cuff_len"] if length is None else length
+    return _front_back(band_panel(f"{tag}_cuff_f", cuff["b_width"] / 2, length),
+                       band_panel(f"{tag}_cuff_b", cuff["b_width"] / 2, length))
+
+
+def cuff_skirt(tag: str, cuff: dict, length: float | None = None) -> Component:
+    """A flared cuff: two small skirt panels, gathered at the top by `skirt_ruffle`."""
+    length = cuff["cuff_len"] if length is None else length
+    width = cuff["b_width"]
+    flare = (cuff["skirt_flare"] - 1) * width / 2
+    shared = {"waist_length": width / 2, "length": length, "ruffles": cuff["skirt_ruffle"], "flare": flare,
+              "bottom_cut": 0.0}
+    return _front_back(skirt_panel(f"{tag}_cuff_skirt_f", **shared), skirt_panel(f"{tag}_cuff_skirt_b", **shared))
+
+
+def cuff_band_skirt(tag: str, cuff: dict) -> Component:
+    """A band with a flared cuff below it."""
+    band = cuff_band(tag, cuff, length=cuff["cuff_len"] * (1 - cuff["skirt_fraction"]))
+    skirt = cuff_skirt(tag, cuff, length=cuff["cuff_len"] * cuff["skirt_fraction"])
+    skirt.place_below(band, gap=2.0)
+    both = Component(band.panels + skirt.panels, seams=band.seams + skirt.seams)
+    both.sew(band.interfaces["bottom"], skirt.interfaces["top"])
+    both.interfaces = {"top": band.interfaces["top"], "bottom": skirt.interfaces["bottom"]}
+    return both
+
+
+CUFFS = {"CuffBand": cuff_band, "CuffSkirt": cuff_skirt, "CuffBandSkirt": cuff_band_skirt}

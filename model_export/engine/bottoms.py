@@ -66,8 +66,9 @@ def fitted_skirt_panel(name: str, body: dict, design: dict, *, waist: float, hip
         bottom_pieces = bottom_interface = [bottom]
 
     top_pieces, darts = [top], []
-    if w_diff > hw_shift:
-        top_pieces, darts = _top_darts(top, w_diff - hw_shift, dart_depth, dart_position, double_dart)
+    if w_diff > hw_shift:  # darts from the middle of the top
+        layout = dart_layout(w_diff - hw_shift, dart_position, double_dart)
+        top_pieces, darts = top_darts(top, layout, top.length() / 2, dart_depth)
 
     loop = [*right_pieces, right_top, *top_pieces, left_top, *left_pieces, *bottom_pieces]
     panel = PanelDraft(name, loop, label="leg")
@@ -88,28 +89,29 @@ def fitted_skirt_panel(name: str, body: dict, design: dict, *, waist: float, hip
     return panel
 
 
-def _top_darts(top: Edge, dart_width: float, dart_depth: float, position: float, double: bool):
-    """The top edge with its darts: (the pieces in order, [(leg, leg)] per dart). `position`: a dart's
-    distance from the centre of the top (the inner of a pair sits closer, a pair shares the width)."""
+def dart_layout(width: float, position: float, double: bool) -> list[tuple[float, float, float]]:
+    """(centre offset, width, depth factor) of the darts of a waistline, symmetric about its middle: a pair of
+    darts `position` from the middle, or with `double` two pairs of half-width darts around those points."""
     if double:
-        # Two pairs, each dart half as wide; `centers` are the darts' centres relative to the top's middle.
-        gap, w = position * 0.5, dart_width  # gap: between the centres of a pair
-        centers = [-(position + gap / 2 + w / 2) - w / 4, -(position - gap / 2) - w / 4,
-                   position - gap / 2 + w / 4, position + gap / 2 + w / 2 + w / 4]
-        widths = [w / 2] * 4
-        depths = [dart_depth * 0.9, dart_depth, dart_depth, dart_depth * 0.9]
-    else:
-        centers = [-position - dart_width / 2, position + dart_width / 2]
-        widths, depths = [dart_width] * 2, [dart_depth] * 2
+        gap = position * 0.5  # between the centres of the two darts on a side
+        return [(-(position + gap / 2 + width / 2) - width / 4, width / 2, 0.9),
+                (-(position - gap / 2) - width / 4, width / 2, 1.0),
+                (position - gap / 2 + width / 4, width / 2, 1.0),
+                (position + gap / 2 + width / 2 + width / 4, width / 2, 0.9)]
+    return [(-position - width / 2, width, 1.0), (position + width / 2, width, 1.0)]
+
+
+def top_darts(top: Edge, darts: list[tuple[float, float, float]], origin: float, depth: float):
+    """The top edge cut by darts at `origin` + offset along it: (the pieces in order, [(leg, leg)] per dart)."""
     length = top.length()
-    pieces, darts = [top], []
-    for center, width, depth in zip(centers, widths, depths):
+    pieces, legs_of = [top], []
+    for offset, width, depth_factor in darts:
         last = pieces[-1]
         consumed = length - last.length()  # how far along the top the remaining piece starts
-        cut, legs = insert_v(last, length / 2 + center - consumed, width, depth)
+        cut, legs = insert_v(last, origin + offset - consumed, width, depth * depth_factor)
         pieces = pieces[:-1] + cut
-        darts.append((legs[0], legs[1]))
-    return pieces, darts
+        legs_of.append((legs[0], legs[1]))
+    return pieces, legs_of
 
 
 def skirt_names(tag: str) -> tuple[str, str]:

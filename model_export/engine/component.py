@@ -59,10 +59,23 @@ class Component:
         boxes = [p.bbox_3d() for p in self.panels]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
-    def place_by_interface(self, own: Interface, other: Interface, gap: float) -> None:
+    def place_by_interface(self, own: Interface, other: Interface, gap: float, align_left: bool = False) -> None:
         """Move the part so that the centre of `own` sits `gap` cm from the centre of `other`, on the side where
-        `own` lies from the part's centre (a skirt's top: above it)."""
+        `own` lies from the part's centre (a skirt's top: above it). `align_left`: line up the interfaces'
+        leftmost points (largest x) instead of their centres along x."""
         lo, hi = self.bbox_3d()
-        own_center = own.bbox_center()
-        direction = own_center - (lo + hi) / 2
-        self.translate_by(other.bbox_center() - (own_center + gap * direction / np.linalg.norm(direction)))
+        own_lo, own_hi = own.bbox()
+        other_lo, other_hi = other.bbox()
+        own_point, other_point = (own_lo + own_hi) / 2, (other_lo + other_hi) / 2
+        direction = own_point - (lo + hi) / 2
+        if align_left:
+            own_point[0], other_point[0] = own_hi[0], other_hi[0]
+        self.translate_by(other_point - (own_point + gap * direction / np.linalg.norm(direction)))
+
+    def place_below(self, other: "Component", gap: float) -> None:
+        self.translate_by([0, other.bbox_3d()[0][1] - self.bbox_3d()[1][1] - gap, 0])
+
+    def mirror(self) -> "Component":
+        for panel in self.panels:
+            panel.mirror()
+        return self

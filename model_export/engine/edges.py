@@ -83,6 +83,10 @@ class Edge:
     def moved(self, shift: np.ndarray) -> "Edge":
         return replace(self, start=self.start + shift, end=self.end + shift, controls=self.controls + shift)
 
+    def mirrored(self, flip: np.ndarray) -> "Edge":
+        """Reflected by the axis scaling `flip` (e.g. (-1, 1)): points, controls and arc middles alike."""
+        return replace(self, start=self.start * flip, end=self.end * flip, controls=self.controls * flip)
+
     def labelled(self, label: str) -> "Edge":
         return replace(self, label=label)
 
@@ -131,12 +135,18 @@ def arc_point(edge: Edge, fraction: float) -> np.ndarray:
 def curve_from_tangent(start, end, *, start_tangent=None, end_tangent=None, guess=(0.5, 0.0)) -> Edge:
     """A quadratic Bezier from start to end leaving start along `start_tangent` or arriving along `end_tangent`.
 
-    One tangent leaves a ray of valid control points; we take the point on it as far from the pinned end as
+    With both tangents the control point is where the tangent lines meet. One tangent leaves a ray of valid
+    control points; we take the point on it as far from the pinned end as
     the relative `guess` (t, s) is -- where an angle-only fit started at the guess ends up -- so the curve is
     as close to the designer's guess as the tangent allows.
     """
     start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
     guess_point = curves.relative_to_absolute(start, end, np.asarray(guess, dtype=np.float64).reshape(1, 2))[0]
+    if start_tangent is not None and end_tangent is not None:  # both: where the two tangent lines meet
+        t0 = np.asarray(start_tangent, dtype=np.float64)
+        t1 = np.asarray(end_tangent, dtype=np.float64)
+        a, _ = np.linalg.solve(np.stack([t0, t1], axis=1), end - start)  # start + a t0 = end - b t1
+        return quadratic(start, end, start + a * t0)
     if end_tangent is not None:
         direction = np.asarray(end_tangent, dtype=np.float64) / np.linalg.norm(end_tangent)
         control = end - np.linalg.norm(guess_point - end) * direction

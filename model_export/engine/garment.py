@@ -19,6 +19,7 @@ from .circle_skirts import asymmetric_skirt_circle, skirt_circle
 from .godets import godet_skirt
 from .levels import skirt_levels
 from .many_panels import skirt_many_panels
+from .pants import pants
 from .component import Component, ImpossibleDesign, UnsupportedDesign
 from .interfaces import MatchError, Seam
 
@@ -46,7 +47,7 @@ def complete_body(body: Mapping[str, Any]) -> dict:
 
 BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2, "SkirtCircle": skirt_circle,
            "AsymmSkirtCircle": asymmetric_skirt_circle, "GodetSkirt": godet_skirt, "SkirtLevels": skirt_levels,
-           "SkirtManyPanels": skirt_many_panels}
+           "SkirtManyPanels": skirt_many_panels, "Pants": pants}
 BELT_GAP_CM = 5.0  # how far below a waistband its skirt is laid out before sewing
 
 

@@ -80,9 +80,9 @@ class Interface:
         """Points of the linearized edges in world coordinates (m, 3)."""
         return np.concatenate([item.panel.to_world(item.edge.linearized()) for item in self.items])
 
-    def bbox_center(self) -> np.ndarray:
+    def bbox(self) -> tuple[np.ndarray, np.ndarray]:
         points = self.points_3d()
-        return (points.min(axis=0) + points.max(axis=0)) / 2
+        return points.min(axis=0), points.max(axis=0)
 
     def split_at_fractions(self, targets: np.ndarray, tol: float) -> None:
         """Add vertices where the running sums of `targets` (shares of the projected length) fall inside edges."""

@@ -101,6 +101,16 @@ class PanelDraft:
         self.autonorm()
         return self
 
+    def mirror(self) -> "PanelDraft":
+        """The panel's mirror image across the body's sagittal plane (x -> -x)."""
+        flip = np.array([-1.0, 1.0])
+        self.edges = [e.mirrored(flip) for e in self.edges]
+        self.translation = self.translation * np.array([-1.0, 1.0, 1.0])
+        reflect = np.diag([-1.0, 1.0, 1.0])
+        self.rotation = reflect @ self.rotation @ reflect  # Euler (rx, ry, rz) -> (rx, -ry, -rz)
+        self.autonorm()
+        return self
+
     def center_x(self) -> "PanelDraft":
         """Put the panel's centre on the body's axis: the mean of each edge's start and 3 inner points."""
         quarters = np.array([0.0, 0.25, 0.5, 0.75])[:, None]
