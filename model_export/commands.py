@@ -113,6 +113,39 @@ def cmd_evaluate(args) -> int:
     return 0
 
 
+def cmd_engine(args) -> int:
+    from pathlib import Path
+
+    from tqdm import tqdm
+
+    from model_export.engine import fidelity, sample
+
+    if args.action == "compare":
+        with tqdm(desc="engine compare", unit="sample") as bar:
+            kinds = fidelity.compare_with_real(args.data, args.limit, progress=bar)
+        rows = {name: k.row() for name, k in sorted(kinds.items(), key=lambda kv: -kv[1].samples)}
+        for name, r in rows.items():
+            print(f"{name:40s} {r['samples']:5d} samples, {r['built']:5d} built, {r['same_topology']:5d} same panels and "
+                  f"edge counts ({r['same_topology_share']:.1%}), Panel L2 {r['panel_l2_cm']:.3f} cm, Stitch Acc {r['stitch_acc']:.1%}")
+        total = fidelity.totals(kinds)
+        print(f"engine compare: {total['samples']} samples, {total['built']} built ({total['unsupported']} without a "
+              f"program yet, {total['rejected']} rejected), same panels and edge counts in {total['same_topology_share']:.1%}, "
+              f"Panel L2 {total['panel_l2_cm']:.3f} cm, Stitch Acc {total['stitch_acc']:.1%}")
+        if args.json:
+            Path(args.json).write_text(json.dumps({"kinds": rows, "total": total}, indent=2))
+        return 0
+    out = Path(args.out)
+    if args.designs:
+        total = len([p for p in Path(args.designs).iterdir() if p.is_dir()]) * max(args.bodies, 1)
+        with tqdm(total=total, desc="engine sample", unit="garment") as bar:
+            report = sample.remake_designs(Path(args.designs), out, bodies=args.bodies, seed=args.seed, progress=bar)
+    else:
+        with tqdm(total=args.n, desc="engine sample", unit="garment") as bar:
+            report = sample.sample_garments(args.n, args.seed, out, Path(args.space), max(args.bodies, 1), progress=bar)
+    print(report.summary())
+    return 0
+
+
 def register(commands) -> None:
     from service.inference.models import MODEL_DIR
 
@@ -151,3 +184,21 @@ def register(commands) -> None:
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--limit", type=int, default=0)
     b.set_defaults(run=cmd_dataset_build)
+
+    from model_export.engine.sample import DEFAULT_SPACE
+
+    p = commands.add_parser("engine", help="the garment engine: sample garments on sampled bodies, compare with real ones")
+    sub = p.add_subparsers(dest="action", required=True)
+    s = sub.add_parser("sample", help="write valid garments in the GarmentCodeData layout")
+    s.add_argument("--n", type=int, default=100, help="garments to write (random designs)")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--out", required=True)
+    s.add_argument("--designs", help="re-make the designs of this GarmentCodeData-layout folder instead")
+    s.add_argument("--bodies", type=int, default=0, help="sampled bodies per design (0 with --designs: each design's own body)")
+    s.add_argument("--space", default=str(DEFAULT_SPACE), help="GarmentCode's design space (design_params/default.yaml)")
+    s.set_defaults(run=cmd_engine)
+    c = sub.add_parser("compare", help="re-make real samples from their design and body files and compare")
+    c.add_argument("--data", required=True)
+    c.add_argument("--limit", type=int, default=0)
+    c.add_argument("--json", help="also write the figures to this file")
+    c.set_defaults(run=cmd_engine)

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
+import numpy as np
+
 from service.conditions.body import derived_values
 from service.pattern.spec import parse_specification
 from service.pattern.validation import validate_specification
@@ -48,7 +50,8 @@ def complete_body(body: Mapping[str, Any]) -> dict:
 BOTTOMS = {"PencilSkirt": pencil_skirt, "Skirt2": skirt2, "SkirtCircle": skirt_circle,
            "AsymmSkirtCircle": asymmetric_skirt_circle, "GodetSkirt": godet_skirt, "SkirtLevels": skirt_levels,
            "SkirtManyPanels": skirt_many_panels, "Pants": pants}
-BELT_GAP_CM = 5.0  # how far below a waistband its skirt is laid out before sewing
+BELT_GAP_CM = 5.0
+LENGTH_TOLERANCE_CM = 1.0  # how far below a waistband its skirt is laid out before sewing
 
 
 def garment_components(design: dict, body: dict) -> tuple[list[Component], list[Seam]]:
@@ -107,5 +110,12 @@ def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str 
     }
     problems = validate_specification(parse_specification(spec))
     if problems:
-        raise ImpossibleDesign("; ".join(str(p) for p in problems[:3]))
+        raise ImpossibleDesign("invalid pattern: " + "; ".join(str(p) for p in problems[:3]))
+    # GarmentCode's rule for a garment longer than the body: the lengths of its parts (each part's first panel,
+    # top to hem) may not add up to more than the floor-to-chin height. Hems may still reach the floor, as some
+    # in GarmentCodeData do.
+    extent = sum(float(np.subtract(*c.panels[0].bbox_3d()[::-1])[1]) for c in components)
+    full = complete_body(body)
+    if extent > full["height"] - full["head_l"] + LENGTH_TOLERANCE_CM:
+        raise ImpossibleDesign(f"too long: {extent:.0f} cm, more than the body's {full['height'] - full['head_l']:.0f} cm below the chin")
     return spec

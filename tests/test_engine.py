@@ -1,0 +1,199 @@
+"""The garment engine: its geometry, its fidelity to real GarmentCodeData samples, how its patterns follow
+the body, and the sampler's validity and reproducibility."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from model_export.data import load_yaml, read_design_values
+from model_export.engine import edges as E
+from model_export.engine.component import UnsupportedDesign
+from model_export.engine.fidelity import compare_with_real, same_topology
+from model_export.engine.garment import WAIST_LABEL, build_pattern, design_values
+from model_export.engine.sample import DEFAULT_SPACE, remake_designs, sample_garments
+from service.conditions.body import sample_bodies
+from service.pattern.curves import edge_length
+from service.pattern.metrics import ReconstructionScores
+from service.pattern.spec import parse_specification
+from service.pattern.validation import validate_specification
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "garmentcodedata"
+needs_data = pytest.mark.skipif(not DATA.exists(), reason="the shared GarmentCodeData samples are not on this machine")
+needs_space = pytest.mark.skipif(not DEFAULT_SPACE.exists(), reason="GarmentCode's design space file is not on this machine")
+
+# One real sample of each lower garment, with and without waistbands, cuffs, cuts, slits and tiers.
+REAL = ["rand_0CPIL3JGXE", "rand_033UAN6C0K", "rand_0OCUW7VTOG", "rand_04IMMO8WDD", "rand_1TDTWJLQZ9",
+        "rand_0FEH12CSYX", "rand_09OHSXSIJE", "rand_2QPNU9PXFC", "rand_0ST16BRT1M", "rand_0BC49T2K2O"]
+
+
+# --- geometry ---------------------------------------------------------------------------------------------
+
+
+def test_curve_from_tangent_arrives_along_the_tangent():
+    edge = E.curve_from_tangent([0, 0], [10, 40], end_tangent=(0, 1), guess=(0.75, 0))
+    arrival = edge.end - edge.controls[0]
+    assert abs(arrival[0]) < 1e-12 and arrival[1] > 0
+    both = E.curve_from_tangent([0, 10], [8, 0], start_tangent=(0, -1), end_tangent=(1, 0))
+    np.testing.assert_allclose(both.controls[0], [0, 0], atol=1e-12)
+
+
+def test_split_by_length_keeps_the_curve():
+    edge = E.quadratic([0, 0], [30, 5], [12, 20])
+    pieces = E.split_by_length(edge, [0.3, 0.7])
+    assert pieces[0].start is edge.start and pieces[-1].end is edge.end
+    np.testing.assert_array_equal(pieces[0].end, pieces[1].start)
+    assert abs(pieces[0].length() - 0.3 * edge.length()) < 0.01
+    assert abs(sum(p.length() for p in pieces) - edge.length()) < 0.01
+    arc = E.arc_from_radius([0, 0], [20, 0], 15.0)
+    arcs = E.split_by_length(arc, [0.25, 0.75])
+    assert abs(sum(a.length() for a in arcs) - arc.length()) < 1e-9
+    assert all(abs(a.relative_params()[0] - 15.0) < 1e-9 for a in arcs)
+
+
+def test_insert_v_opens_as_asked():
+    base = E.line([0, 0], [40, 0])
+    pieces, (a, b) = E.insert_v(base, 20.0, 4.0, 10.0, right=True)
+    assert len(pieces) == 4 and a.end is b.start
+    np.testing.assert_allclose(a.start, [18, 0])
+    np.testing.assert_allclose(b.end, [22, 0])
+    np.testing.assert_allclose(a.end, [20, -10])  # to the right of +x
+    snapped, _ = E.insert_v(base, 39.7, 0.6, 5.0)
+    assert len(snapped) == 3 and snapped[-1].end is base.end  # no sliver at the end
+
+
+# --- fidelity to real samples -------------------------------------------------------------------------------
+
+
+@needs_data
+@pytest.mark.parametrize("sample_id", REAL)
+def test_engine_reproduces_real_samples(sample_id):
+    folder = DATA / sample_id
+    design = read_design_values(folder / f"{sample_id}_design_params.yaml")
+    ours = parse_specification(build_pattern(design, load_yaml(folder / f"{sample_id}_body_measurements.yaml")))
+    real = parse_specification(json.loads((folder / f"{sample_id}_specification.json").read_text()))
+    assert same_topology(real, ours)
+    scores = ReconstructionScores()
+    scores.add(real, ours, True)
+    summary = scores.summary()
+    assert summary["panel_l2_cm"] < 0.05 and summary["translation_l2_cm"] < 0.5 and summary["rotation_l2"] < 1e-3
+    assert summary["stitch_acc"] == 1.0
+    for name, panel in real.pattern.panels.items():  # labels and curve types too
+        for e_real, e_ours in zip(panel.edges, ours.pattern.panels[name].edges):
+            assert (e_real.label or None) == (e_ours.label or None)
+            assert (e_real.curvature.type if e_real.curvature else None) == (e_ours.curvature.type if e_ours.curvature else None)
+
+
+@needs_data
+def test_compare_counts_what_has_no_program():
+    kinds = compare_with_real(DATA, limit=40)
+    assert sum(k.samples for k in kinds.values()) == 40
+    for name, kind in kinds.items():
+        if "Shirt" in name:
+            assert kind.unsupported == kind.samples
+        else:
+            assert kind.same_topology == kind.samples - kind.rejected
+
+
+# --- made to measure ----------------------------------------------------------------------------------------
+
+
+def _design(**meta) -> dict:
+    """A plain design: pencil skirt, natural waist, no flare, no slits; waistband at the natural waist."""
+    return {
+        "meta": {"upper": None, "wb": None, "bottom": "PencilSkirt", **meta},
+        "waistband": {"waist": 1.0, "width": 0.2},
+        "pencil-skirt": {"length": 0.5, "rise": 1.0, "flare": 1.0, "low_angle": 0, "front_slit": 0, "back_slit": 0,
+                         "left_slit": 0, "right_slit": 0, "style_side_cut": None},
+        "skirt": {"length": 0.4, "rise": 1.0, "ruffle": 1.0, "bottom_cut": 0.0, "flare": 10.0},
+    }
+
+
+def _labelled_length(spec: dict, label: str, panels=None) -> float:
+    total = 0.0
+    for name, panel in spec["pattern"]["panels"].items():
+        if panels and name not in panels:
+            continue
+        v = np.asarray(panel["vertices"])
+        for e in panel["edges"]:
+            if e.get("label") == label:
+                c = e.get("curvature")
+                total += edge_length(v[e["endpoints"][0]], v[e["endpoints"][1]], c["type"] if c else "straight",
+                                     c["params"] if c else None)
+    return total
+
+
+BODIES = sample_bodies(6, seed=3)
+
+
+@pytest.mark.parametrize("body", BODIES, ids=[f"body{i}" for i in range(len(BODIES))])
+def test_patterns_follow_the_body(body):
+    # The waistband's top is the body's waist (waistband.waist = 1: no ease)...
+    belted = build_pattern(_design(wb="StraightWB"), body)
+    assert abs(_labelled_length(belted, WAIST_LABEL) - body["waist"]) < 0.05
+    # ...and a straight pencil skirt's hem is its hip girth (flare 1: the hips' width falls straight down).
+    skirt = build_pattern(_design(), body)
+    spec = parse_specification(skirt)
+    hem = 0.0
+    for panel in spec.pattern.panels.values():
+        v = np.asarray(panel.vertices)
+        low = [e for e in panel.edges if abs(v[e.endpoints[0]][1] - v[:, 1].min()) < 1e-6
+               and abs(v[e.endpoints[1]][1] - v[:, 1].min()) < 1e-6]
+        hem += sum(float(np.hypot(*(v[e.endpoints[1]] - v[e.endpoints[0]]))) for e in low)
+    assert abs(hem - body["hips"]) < 0.05
+    assert not validate_specification(spec)
+
+
+def test_bigger_bodies_get_bigger_patterns():
+    small, large = sorted(BODIES, key=lambda b: b["waist"])[0], sorted(BODIES, key=lambda b: b["waist"])[-1]
+    design = _design(wb="FittedWB", bottom="Skirt2")
+    assert _labelled_length(build_pattern(design, small), WAIST_LABEL) < _labelled_length(build_pattern(design, large), WAIST_LABEL)
+
+
+def test_unbuilt_parts_are_reported():
+    with pytest.raises(UnsupportedDesign, match="upper"):
+        build_pattern(_design(upper="Shirt"), BODIES[0])
+
+
+# --- sampler ------------------------------------------------------------------------------------------------
+
+
+@needs_space
+def test_sampler_writes_valid_reproducible_garments(tmp_path):
+    first = sample_garments(4, seed=5, out_dir=tmp_path / "a")
+    again = sample_garments(4, seed=5, out_dir=tmp_path / "b")
+    assert first.written == again.written == 4
+    names = sorted(p.name for p in (tmp_path / "a").iterdir())
+    assert names == sorted(p.name for p in (tmp_path / "b").iterdir())
+    for name in names:
+        files = [f"{name}_specification.json", f"{name}_design_params.yaml", f"{name}_body_measurements.yaml"]
+        for f in files:
+            assert (tmp_path / "a" / name / f).read_bytes() == (tmp_path / "b" / name / f).read_bytes()
+        spec = parse_specification(json.loads((tmp_path / "a" / name / files[0]).read_text()))
+        assert not validate_specification(spec)
+        body = load_yaml(tmp_path / "a" / name / files[2])["body"]
+        assert "_waist_level" in body and 140 <= body["height"] <= 210
+
+
+@needs_data
+def test_remake_on_sampled_bodies(tmp_path):
+    source = tmp_path / "src"
+    source.mkdir()
+    (source / REAL[0]).symlink_to(DATA / REAL[0])
+    report = remake_designs(source, tmp_path / "out", bodies=3, seed=1)
+    assert report.written == 3
+    waists = []
+    for k in range(3):
+        body = load_yaml(tmp_path / "out" / f"{REAL[0]}_b{k}" / f"{REAL[0]}_b{k}_body_measurements.yaml")["body"]
+        waists.append(body["waist"])
+    assert len(set(waists)) == 3
+
+
+def test_design_values_reads_both_forms():
+    tree = {"design": {"meta": {"upper": {"v": None}, "bottom": {"v": "Pants", "range": ["Pants"]}}}}
+    assert design_values(tree) == {"meta": {"upper": None, "bottom": "Pants"}}
+    assert design_values(copy.deepcopy(design_values(tree))) == design_values(tree)
