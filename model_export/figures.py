@@ -2,6 +2,7 @@
 
     python -m model_export.figures dataset --dataset runs/dataset --out docs/dataset_grid.png
     python -m model_export.figures generate --out docs/generated_grid.png [--prompts FILE]
+    python -m model_export.figures engine --data ../shared/data/garmentcodedata --out docs/engine_grid.png
 """
 
 from __future__ import annotations
@@ -91,6 +92,54 @@ def generated_grid(out: str | Path, prompts: list[str], seed: int = 0, steps: in
     plt.close(fig)
 
 
+ENGINE_DESIGNS = ["rand_0CPIL3JGXE", "rand_0BC49T2K2O", "rand_1TDTWJLQZ9", "rand_0ST16BRT1M", "rand_04IMMO8WDD",
+                  "rand_0FEH12CSYX"]  # pencil, pants + fitted band, circle, tiered, godet, two-panel + band
+
+
+def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 1.6) -> None:
+    """Real designs (rows) made by the engine on four sampled bodies (columns: short, tall, slim, broad), drawn
+    from the front at one scale over a body proxy (a rectangle from the floor to the body's height)."""
+    from PIL import Image, ImageDraw
+
+    from model_export.data import read_design_values
+    from model_export.engine.component import ImpossibleDesign
+    from model_export.engine.garment import build_pattern
+    from model_export.engine.sample import complete, design_kind
+    from service.conditions.body import sample_bodies
+    from service.conditions.sketch import projected_views
+    from service.pattern.spec import parse_specification
+
+    pool = sample_bodies(3000, seed=11)
+    bodies = {
+        "short": min(pool, key=lambda b: b["height"]),
+        "tall": max(pool, key=lambda b: b["height"]),
+        "slim": min(pool, key=lambda b: b["hips"] / b["height"]),
+        "broad": max(pool, key=lambda b: b["hips"] / b["height"]),
+    }
+    cell_w, cell_h, label_h = int(120 * scale_px_per_cm), int(205 * scale_px_per_cm), 34
+    sheet = Image.new("RGB", (cell_w * len(bodies), (cell_h + label_h) * len(ENGINE_DESIGNS)), "white")
+    draw = ImageDraw.Draw(sheet)
+    for row, sample_id in enumerate(ENGINE_DESIGNS):
+        design = read_design_values(Path(data_dir) / sample_id / f"{sample_id}_design_params.yaml")
+        for col, (kind, body) in enumerate(bodies.items()):
+            x0, y0 = col * cell_w, row * (cell_h + label_h)
+            full = complete(body)
+            to_px = lambda p: (x0 + cell_w / 2 + p[0] * scale_px_per_cm, y0 + label_h + cell_h - p[1] * scale_px_per_cm)  # noqa: E731
+            draw.rectangle([to_px((-full["hips"] / (2 * np.pi), full["height"])), to_px((full["hips"] / (2 * np.pi), 0))],
+                           outline=(210, 210, 210))
+            try:
+                spec = parse_specification(build_pattern(design, body))
+            except ImpossibleDesign as error:  # shown, as the engine reports it
+                draw.text((x0 + 4, y0 + label_h + cell_h / 2), "\n".join(textwrap.wrap(f"rejected: {error}", 30)), fill=(160, 0, 0))
+                continue
+            for outline in projected_views(spec)["front"]:
+                draw.polygon([to_px(p) for p in outline], fill=(235, 242, 255), outline=(20, 40, 120))
+            draw.text((x0 + 4, y0 + 4), f"{design_kind(design)}\n{kind}: {full['height']:.0f} cm tall, hips {full['hips']:.0f} cm",
+                      fill="black")
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    sheet.save(out)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="figure", required=True)
@@ -101,9 +150,14 @@ def main() -> None:
     g.add_argument("--out", default="docs/generated_grid.png")
     g.add_argument("--prompts", help="a text file with one prompt per line")
     g.add_argument("--seed", type=int, default=0)
+    e = sub.add_parser("engine")
+    e.add_argument("--data", default="../shared/data/garmentcodedata")
+    e.add_argument("--out", default="docs/engine_grid.png")
     args = parser.parse_args()
     if args.figure == "dataset":
         dataset_grid(args.dataset, args.out)
+    elif args.figure == "engine":
+        engine_grid(args.data, args.out)
     else:
         prompts = Path(args.prompts).read_text().splitlines() if args.prompts else DEFAULT_PROMPTS
         generated_grid(args.out, [p for p in prompts if p.strip()], seed=args.seed)
