@@ -9,6 +9,7 @@ of the split however many samples are added later (e.g. from the garment engine)
 from __future__ import annotations
 
 import hashlib
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -117,9 +118,13 @@ def find_samples(root: str | Path) -> list[Sample]:
     return sorted(samples, key=lambda s: s.sample_id)
 
 
+BODY_VARIANT = re.compile(r"_b\d+$")  # the garment engine's `<design id>_b<k>`: that design on sampled body k
+
+
 def is_validation_id(sample_id: str, validation_fraction: float = 0.1) -> bool:
-    """Whether an id belongs to the validation split: a fixed function of the id alone."""
-    digest = hashlib.sha256(sample_id.encode("utf-8")).digest()
+    """Whether an id belongs to the validation split: a fixed function of the id alone. A design re-made on
+    other bodies (`<id>_b<k>`) stays on its design's side, so no validation design is trained on."""
+    digest = hashlib.sha256(BODY_VARIANT.sub("", sample_id).encode("utf-8")).digest()
     return int.from_bytes(digest[:8], "big") / 2**64 < validation_fraction
 
 

@@ -197,3 +197,12 @@ def test_design_values_reads_both_forms():
     tree = {"design": {"meta": {"upper": {"v": None}, "bottom": {"v": "Pants", "range": ["Pants"]}}}}
     assert design_values(tree) == {"meta": {"upper": None, "bottom": "Pants"}}
     assert design_values(copy.deepcopy(design_values(tree))) == design_values(tree)
+
+
+def test_body_variants_stay_on_their_designs_side_of_the_split():
+    from model_export.data import is_validation_id
+
+    ids = [f"rand_{i:06d}" for i in range(400)]
+    assert any(is_validation_id(i) for i in ids) and not all(is_validation_id(i) for i in ids)
+    for i in ids:
+        assert is_validation_id(f"{i}_b0") == is_validation_id(f"{i}_b17") == is_validation_id(i)

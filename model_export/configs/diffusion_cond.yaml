@@ -2,7 +2,10 @@
 # 2-block fusion transformer, 39 slot queries) added after block 0 as the paper's normalized residual (eq. 4).
 # Trained: the new modules and the output projections of self- and cross-attention in every block.
 # Text and sketch are each dropped with probability 0.25.
-dataset_dir: runs/dataset
+# Data: the shared samples plus the garment engine's body-varied pairs (every lower garment's design re-made on two
+# sampled bodies: `sewingldm engine sample --designs DIR --bodies 2 --seed 7`), so that the body condition has
+# something to learn from; variants stay on their design's side of the split.
+dataset_dir: runs/dataset2
 model_dir: service/models
 out_dir: runs/dit_cond
 step: 2
