@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from .bottoms import skirt_panel
 from .circle_skirts import sector_from_widths
-from .component import Component, lerp
+from .component import Component, front_back, lerp
 from .edges import polyline
-from .interfaces import Interface
 from .panel import PanelDraft
 
 BAND_FRONT_Z, BAND_BACK_Z = 20.0, -15.0
@@ -67,12 +66,7 @@ def fitted_waistband(body: dict, design: dict, rise: float = 1.0) -> Component:
 def _band(body: dict, front: PanelDraft, back: PanelDraft, rise: float) -> Component:
     front.translate_by([0, body["_waist_level"], BAND_FRONT_Z])
     back.translate_by([0, body["_waist_level"], BAND_BACK_Z])
-    band = Component([front, back], rise=rise)
-    band.sew(front.interfaces["right"], back.interfaces["right"])
-    band.sew(front.interfaces["left"], back.interfaces["left"])
-    band.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
-                       "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
-    return band
+    return front_back(front, back, rise)
 
 
 BANDS = {"StraightWB": straight_waistband, "FittedWB": fitted_waistband}
@@ -89,12 +83,7 @@ CUFF_Z = 15.0
 def _front_back(front: PanelDraft, back: PanelDraft) -> Component:
     front.translate_by([0, 0, CUFF_Z])
     back.translate_by([0, 0, -CUFF_Z])
-    cuff = Component([front, back])
-    cuff.sew(front.interfaces["right"], back.interfaces["right"])
-    cuff.sew(front.interfaces["left"], back.interfaces["left"])
-    cuff.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
-                       "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"])}
-    return cuff
+    return front_back(front, back)
 
 
 def cuff_band(tag: str, cuff: dict, length: float | None = None) -> Component:

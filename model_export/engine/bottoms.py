@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .component import Component, UnsupportedDesign, rise_measurements
+from .component import Component, UnsupportedDesign, front_back, rise_measurements
 from .edges import Edge, curve_from_tangent, insert_v, line, split_by_length
 from .interfaces import Interface
 from .panel import PanelDraft
@@ -141,16 +141,9 @@ def pencil_skirt(body: dict, design: dict, rise: float | None = None, *, length:
         length=length, hipline_ext=1.05, dart_position=body["bum_points"] / 2, dart_frac=0.85, double_dart=True,
         top_match=body["waist_back_width"], slit=slit("back_slit"), **side_slits,
     ).translate_to([0, body["_waist_level"], BACK_Z])
-    skirt = Component([front, back], rise=rise)
-    skirt.sew(front.interfaces["right"], back.interfaces["right"])
-    skirt.sew(front.interfaces["left"], back.interfaces["left"])
-    skirt.interfaces = {
-        # Around the waist: the front left to right, then the back right to left.
-        "top": Interface.joined(front.interfaces["top"].flip_edges(), back.interfaces["top"].reverse(True)),
-        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
-        "bottom_b": Interface.joined(back.interfaces["bottom"]),
-    }
-    return skirt
+    # Around the waist: the front left to right, then the back right to left.
+    top = Interface.joined(front.interfaces["top"].flip_edges(), back.interfaces["top"].reverse(True))
+    return front_back(front, back, rise, top)
 
 
 # ------------------------------------------------------------------------------------------------------
@@ -197,10 +190,4 @@ def skirt2(body: dict, design: dict, rise: float | None = None, *, length: float
                         **shared).translate_to([0, body["_waist_level"], FRONT_Z])
     back = skirt_panel(back_name, waist_length=back_waist, top_match=body["waist_back_width"],
                        **shared).translate_to([0, body["_waist_level"], BACK_Z])
-    skirt = Component([front, back], rise=rise)
-    skirt.sew(front.interfaces["right"], back.interfaces["right"])
-    skirt.sew(front.interfaces["left"], back.interfaces["left"])
-    skirt.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
-                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
-                        "bottom_b": Interface.joined(back.interfaces["bottom"])}
-    return skirt
+    return front_back(front, back, rise)

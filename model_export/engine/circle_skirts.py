@@ -8,9 +8,8 @@ from dataclasses import replace
 import numpy as np
 
 from .bottoms import skirt_names
-from .component import Component, rise_measurements
+from .component import Component, front_back, rise_measurements
 from .edges import arc_from_radius, arc_through, insert_v, line
-from .interfaces import Interface
 from .panel import PanelDraft
 
 CIRCLE_FRONT_Z, CIRCLE_BACK_Z = 15.0, -15.0
@@ -87,13 +86,7 @@ def circle_skirt(body: dict, design: dict, rise: float | None = None, *, asymmet
     back.translate_by([0, body["_waist_level"], CIRCLE_BACK_Z])
     if d["cut"]["add"] and slits:
         _add_cut(front if d["cut"]["place"] > 0 else back, d["cut"], length)
-    skirt = Component([front, back], rise=rise)
-    skirt.sew(front.interfaces["right"], back.interfaces["right"])
-    skirt.sew(front.interfaces["left"], back.interfaces["left"])
-    skirt.interfaces = {"top": Interface.joined(front.interfaces["top"], back.interfaces["top"]),
-                        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
-                        "bottom_b": Interface.joined(back.interfaces["bottom"])}
-    return skirt
+    return front_back(front, back, rise)
 
 
 def _add_cut(panel: PanelDraft, cut: dict, skirt_length: float) -> None:

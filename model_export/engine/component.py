@@ -79,3 +79,17 @@ class Component:
         for panel in self.panels:
             panel.mirror()
         return self
+
+
+def front_back(front: PanelDraft, back: PanelDraft, rise: float = 1.0, top: Interface | None = None) -> Component:
+    """The usual two-panel part: front and back sewn at both sides; its top and bottom run through the front,
+    then the back (`top` overrides the top's order), and `bottom_b` is the back's bottom alone."""
+    part = Component([front, back], rise=rise)
+    part.sew(front.interfaces["right"], back.interfaces["right"])
+    part.sew(front.interfaces["left"], back.interfaces["left"])
+    part.interfaces = {
+        "top": top or Interface.joined(front.interfaces["top"], back.interfaces["top"]),
+        "bottom": Interface.joined(front.interfaces["bottom"], back.interfaces["bottom"]),
+        "bottom_b": Interface.joined(back.interfaces["bottom"]),
+    }
+    return part

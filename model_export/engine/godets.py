@@ -10,7 +10,6 @@ import numpy as np
 from .bottoms import pencil_skirt, skirt2
 from .component import Component
 from .edges import insert_v, polyline
-from .interfaces import Interface
 from .panel import PanelDraft
 
 GODET_OFFSET_CM = 5.0  # godets are laid out this much further from the body than their skirt panel

@@ -11,10 +11,14 @@ Interfaces change in place (reversal, flipping, splits), as a seam changes the p
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .edges import Edge
+
+if TYPE_CHECKING:  # engine.panel imports this module
+    from .panel import PanelDraft
 
 
 class MatchError(ValueError):
@@ -23,7 +27,7 @@ class MatchError(ValueError):
 
 @dataclass
 class InterfaceEdge:
-    panel: "PanelDraft"  # noqa: F821  (engine.panel imports this module)
+    panel: "PanelDraft"
     key: int
     flipped: bool = False  # runs against the interface's direction
     ruffle: float = 1.0  # gathering: the edge's length is `ruffle` times what it is sewn to
