@@ -28,7 +28,8 @@ needs_space = pytest.mark.skipif(not DEFAULT_SPACE.exists(), reason="GarmentCode
 
 # One real sample of each lower garment, with and without waistbands, cuffs, cuts, slits and tiers.
 REAL = ["rand_0CPIL3JGXE", "rand_033UAN6C0K", "rand_0OCUW7VTOG", "rand_04IMMO8WDD", "rand_1TDTWJLQZ9",
-        "rand_0FEH12CSYX", "rand_09OHSXSIJE", "rand_2QPNU9PXFC", "rand_0ST16BRT1M", "rand_0BC49T2K2O"]
+        "rand_0FEH12CSYX", "rand_09OHSXSIJE", "rand_2QPNU9PXFC", "rand_0ST16BRT1M", "rand_0BC49T2K2O",
+        "rand_3M2ONX1D40"]  # ... and a sleeveless shirt with two necklines
 
 
 # --- geometry ---------------------------------------------------------------------------------------------
@@ -93,10 +94,9 @@ def test_compare_counts_what_has_no_program():
     kinds = compare_with_real(DATA, limit=40)
     assert sum(k.samples for k in kinds.values()) == 40
     for name, kind in kinds.items():
-        if "Shirt" in name:
+        if name.startswith("FittedShirt"):  # no program for the fitted bodice yet
             assert kind.unsupported == kind.samples
-        else:
-            assert kind.same_topology == kind.samples - kind.rejected
+        assert kind.same_topology == kind.samples - kind.rejected - kind.unsupported
 
 
 # --- made to measure ----------------------------------------------------------------------------------------
@@ -155,8 +155,8 @@ def test_bigger_bodies_get_bigger_patterns():
 
 
 def test_unbuilt_parts_are_reported():
-    with pytest.raises(UnsupportedDesign, match="upper"):
-        build_pattern(_design(upper="Shirt"), BODIES[0])
+    with pytest.raises(UnsupportedDesign, match="fitted bodice"):
+        build_pattern(_design(upper="FittedShirt"), BODIES[0])
 
 
 # --- sampler ------------------------------------------------------------------------------------------------

@@ -86,7 +86,9 @@ def circle_skirt(body: dict, design: dict, rise: float | None = None, *, asymmet
     back.translate_by([0, body["_waist_level"], CIRCLE_BACK_Z])
     if d["cut"]["add"] and slits:
         _add_cut(front if d["cut"]["place"] > 0 else back, d["cut"], length)
-    return front_back(front, back, rise)
+    skirt = front_back(front, back, rise)
+    skirt.length = front.interfaces["right"].edges()[0].length()  # down the side seam, not the arc's sag
+    return skirt
 
 
 def _add_cut(panel: PanelDraft, cut: dict, skirt_length: float) -> None:

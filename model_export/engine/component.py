@@ -34,6 +34,13 @@ class Component:
     interfaces: dict[str, Interface] = field(default_factory=dict)  # "top", "bottom": where other parts attach
     seams: list[Seam] = field(default_factory=list)
     rise: float = 1.0  # where its waist sits (1: natural waist, 0: hip line); bands above follow it
+    length: float | None = None  # top to hem (cm), where it is not its first panel's height
+
+    def vertical_length(self) -> float:
+        """How long the part is, as GarmentCode measures it: `length`, or the height of its first panel."""
+        if self.length is not None:
+            return self.length
+        return self.panels[0].height()
 
     def sew(self, first: Interface, second: Interface) -> None:
         self.seams.append(Seam(first, second))

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-import numpy as np
-
 from service.conditions.body import derived_values
 from service.pattern.spec import parse_specification
 from service.pattern.validation import validate_specification
@@ -22,6 +20,7 @@ from .godets import godet_skirt
 from .levels import skirt_levels
 from .many_panels import skirt_many_panels
 from .pants import pants
+from .tops import UPPERS
 from .component import Component, ImpossibleDesign, UnsupportedDesign
 from .interfaces import MatchError, Seam
 
@@ -55,31 +54,37 @@ LENGTH_TOLERANCE_CM = 1.0  # how far below a waistband its skirt is laid out bef
 
 
 def garment_components(design: dict, body: dict) -> tuple[list[Component], list[Seam]]:
-    """The garment's parts, top to bottom, and the seams between them."""
+    """The garment's parts, top to bottom (upper, waistband, lower), and the seams between them."""
     meta = design["meta"]
-    if meta.get("upper"):
-        raise UnsupportedDesign(f"upper garment {meta['upper']!r} has no program yet")
-    bottom, belt_name = meta.get("bottom"), meta.get("wb")
-    if not bottom:
+    upper_name, bottom, belt_name = meta.get("upper"), meta.get("bottom"), meta.get("wb")
+    if not upper_name and not bottom:
         raise ImpossibleDesign("the design has neither an upper nor a lower garment")
-    if bottom not in BOTTOMS:
-        raise UnsupportedDesign(f"lower garment {bottom!r} has no program yet")
-    if belt_name and belt_name not in BANDS:
-        raise UnsupportedDesign(f"waistband {belt_name!r} has no program yet")
-    lower = BOTTOMS[bottom](body, design)
+    for name, programs, what in ((upper_name, UPPERS, "upper garment"), (bottom, BOTTOMS, "lower garment"),
+                                 (belt_name, BANDS, "waistband")):
+        if name and name not in programs:
+            raise UnsupportedDesign(f"{what} {name!r} has no program yet")
     parts, seams = [], []
+    if upper_name:
+        parts.append(UPPERS[upper_name](body, design))
+    # A fitted top holds the lower garment at the natural waist.
+    lower = BOTTOMS[bottom](body, design, rise=1.0 if upper_name == "FittedShirt" else None) if bottom else None
     if belt_name:
-        belt = BANDS[belt_name](body, design, rise=lower.rise)
+        belt = BANDS[belt_name](body, design, rise=lower.rise if lower else 1.0)
+        _attach(parts, belt, seams)
         belt.interfaces["top"].label(WAIST_LABEL)
-        parts.append(belt)
-    if parts:
-        lower.place_by_interface(lower.interfaces["top"], parts[-1].interfaces["bottom"], gap=BELT_GAP_CM)
-        seams.append(Seam(parts[-1].interfaces["bottom"], lower.interfaces["top"]))
-    else:
-        # The waist edges of the topmost part carry the hanging label.
-        lower.interfaces["top"].label(WAIST_LABEL)
-    parts.append(lower)
+    if lower:
+        _attach(parts, lower, seams)
+        if not belt_name:
+            lower.interfaces["top"].label(WAIST_LABEL)  # the waist edges of the topmost lower part hang the garment
     return parts, seams
+
+
+def _attach(parts: list[Component], part: Component, seams: list[Seam]) -> None:
+    """Lay `part` out below the last part and sew its top to that part's bottom."""
+    if parts:
+        part.place_by_interface(part.interfaces["top"], parts[-1].interfaces["bottom"], gap=BELT_GAP_CM)
+        seams.append(Seam(parts[-1].interfaces["bottom"], part.interfaces["top"]))
+    parts.append(part)
 
 
 def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str = "garment") -> dict:
@@ -111,10 +116,9 @@ def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str 
     problems = validate_specification(parse_specification(spec))
     if problems:
         raise ImpossibleDesign("invalid pattern: " + "; ".join(str(p) for p in problems[:3]))
-    # GarmentCode's rule for a garment longer than the body: the lengths of its parts (each part's first panel,
-    # top to hem) may not add up to more than the floor-to-chin height. Hems may still reach the floor, as some
-    # in GarmentCodeData do.
-    extent = sum(float(np.subtract(*c.panels[0].bbox_3d()[::-1])[1]) for c in components)
+    # GarmentCode's rule for a garment longer than the body: the lengths of its parts may not add up to more
+    # than the floor-to-chin height. Hems may still reach the floor, as some in GarmentCodeData do.
+    extent = sum(c.vertical_length() for c in components)
     full = complete_body(body)
     if extent > full["height"] - full["head_l"] + LENGTH_TOLERANCE_CM:
         raise ImpossibleDesign(f"too long: {extent:.0f} cm, more than the body's {full['height'] - full['head_l']:.0f} cm below the chin")

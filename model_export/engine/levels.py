@@ -37,4 +37,5 @@ def skirt_levels(body: dict, design: dict, rise: float | None = None) -> Compone
         panels += tier.panels
         seams += tier.seams
         parts.append(tier)
-    return Component(panels, interfaces={"top": base.interfaces["top"]}, seams=seams, rise=rise)
+    return Component(panels, interfaces={"top": base.interfaces["top"]}, seams=seams, rise=rise,
+                     length=sum(part.vertical_length() for part in parts))

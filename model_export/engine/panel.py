@@ -68,6 +68,11 @@ class PanelDraft:
     def to_world(self, points_2d: np.ndarray) -> np.ndarray:
         return points_2d @ self.rotation[:, :2].T + self.translation  # (m, 3)
 
+    def height(self) -> float:
+        """The height of the panel's own (2D) bounding box, curves included."""
+        points = np.concatenate([e.linearized() for e in self.edges])
+        return float(points[:, 1].max() - points[:, 1].min())
+
     def bbox_3d(self) -> tuple[np.ndarray, np.ndarray]:
         points = self.to_world(np.concatenate([e.linearized() for e in self.edges]))
         return points.min(axis=0), points.max(axis=0)

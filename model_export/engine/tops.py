@@ -1,0 +1,233 @@
+"""Upper garments: the straight shirt (front and back half-panels per side, sized to the bust), its armholes and
+necklines cut into the panels' corners.
+
+Built so far: `Shirt` without sleeves and without a collar piece (any of the seven necklines, any of the three
+armhole shapes), symmetric, with or without a waistband and a lower garment. Everything else about tops
+(sleeves, collars, hoods, lapels, the fitted bodice, strapless, the asymmetric left half) is reported as
+unsupported until its program exists.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from service.pattern import curves
+
+from .component import Component, ImpossibleDesign, UnsupportedDesign, lerp
+from .edges import Edge, arc_through, line, polyline, split_by_length
+from .interfaces import Interface
+from .panel import PanelDraft
+
+FRONT_TORSO_Z, BACK_TORSO_Z = 30.0, -25.0
+
+
+# ------------------------------------------------------------------------------------------------------
+# Torso panels
+# ------------------------------------------------------------------------------------------------------
+
+
+class TorsoHalf(PanelDraft):
+    """Half of a straight top's front or back: a quadrilateral from the centre line out to the side seam,
+    the shoulder sloping down by the body's shoulder inclination."""
+
+    def __init__(self, name: str, body: dict, shirt: dict, front: bool) -> None:
+        width_ease, flare = shirt["width"] * body["bust"], shirt["flare"]
+        share = ((body["bust"] - body["back_width"]) / 2 if front else body["back_width"] / 2) / body["bust"]
+        self.width = share * width_ease
+        bottom_width = share * flare * width_ease
+        slope = np.tan(np.deg2rad(body["_shoulder_incl"]))
+        shoulder_drop = slope * self.width
+        length = shirt["length"] * body["waist_line"]
+        if front:  # the front is shorter by what its wider shoulder rises, so that the side seams match
+            length -= slope * (share - (0.5 - share)) * body["bust"]
+        bottom, side, shoulder, inside = polyline([0, 0], [-bottom_width, 0], [-self.width, length],
+                                                  [0, length + shoulder_drop], [0, 0])
+        super().__init__(name, [bottom, side, shoulder, inside], label="body")
+        self.shoulder_w = body["shoulder_w"]
+        waist_share = (body["waist"] - body["waist_back_width"]) / 2 if front else body["waist_back_width"] / 2
+        self.interfaces = {
+            "outside": self.interface([side]),
+            "inside": self.interface([inside]),
+            "shoulder": self.interface([shoulder]),
+            "bottom": self.interface([bottom], bottom.length() / waist_share),
+            "shoulder_corner": self.interface([side, shoulder]),  # where the armhole is cut
+            "collar_corner": self.interface([shoulder, inside]),  # where the neckline is cut
+        }
+        self.translate_by([0, body["height"] - body["head_l"] - length - shoulder_drop, 0])
+
+    def width_at(self, level: float) -> float:
+        """The panel's width `level` cm below its top (its side seam's slope times the level)."""
+        side = self.interfaces["outside"].edges()[-1]
+        dx, dy = side.end - side.start
+        if dy < 0:
+            dx, dy = -dx, -dy
+        return level * dx / dy + self.width
+
+
+# ------------------------------------------------------------------------------------------------------
+# Shapes cut into the corners: necklines (from the centre line, (0, 0), down and out) and armholes
+# ------------------------------------------------------------------------------------------------------
+
+
+def _bezier(start, end, relative) -> Edge:
+    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
+    controls = curves.relative_to_absolute(start, end, np.asarray(relative, dtype=np.float64).reshape(-1, 2))
+    return Edge(start, end, controls)
+
+
+def _arc_by_angle(start, end, angle: float, right: bool) -> Edge:
+    """The arc from start to end spanning `angle` radians (> pi: the long way round)."""
+    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
+    large = angle > np.pi
+    a = 2 * np.pi - angle if large else angle
+    radius, to_center = 1 / np.sin(a / 2) / 2, 1 / np.tan(a / 2) / 2  # relative to the chord
+    sagitta = (radius + to_center) if large else (radius - to_center)
+    middle = (start + end) / 2 + (-sagitta if right else sagitta) * curves.left_normal(end - start)
+    return arc_through(start, end, middle)
+
+
+def neckline(kind: str, depth: float, width: float, angle: float, flip: bool, x: float, y: float) -> list[Edge]:
+    """Half a neckline of `width` (the whole opening) and `depth`, from the centre top (0, 0)."""
+    corner = [width / 2, -depth]
+    if kind == "VNeckHalf":
+        return [line([0, 0], corner)]
+    if kind == "SquareNeckHalf":
+        return polyline([0, 0], [0, -depth], corner)
+    if kind == "TrapezoidNeckHalf":
+        if abs(angle - 180) < 1 or abs(angle) < 1:
+            return [line([0, 0], corner)]
+        bottom_x = -depth * np.cos(np.deg2rad(angle)) / np.sin(np.deg2rad(angle))
+        return [line([0, 0], corner)] if bottom_x > width / 2 else polyline([0, 0], [bottom_x, -depth], corner)
+    if kind == "CurvyNeckHalf":
+        sign = -1 if flip else 1
+        return [_bezier([0, 0], corner, [[0.4, sign * 0.3], [0.8, -sign * 0.3]])]
+    if kind == "CircleArcNeckHalf":
+        return [_arc_by_angle([0, 0], corner, np.deg2rad(angle), right=not flip)]
+    if kind == "CircleNeckHalf":  # half of the arc through both top corners and the bottom of the opening
+        return [split_by_length(arc_through([0, 0], [width, 0], corner), [0.5, 0.5])[0]]
+    if kind == "Bezier2NeckHalf":
+        return [_bezier([0, 0], corner, [[x, (1 if flip else -1) * y]])]
+    raise UnsupportedDesign(f"neckline {kind!r} has no program yet")
+
+
+def armhole(kind: str, inclination: float, width: float, smoothing: float) -> list[Edge]:
+    """The armhole cut-out from the side seam (0, 0) up and in to the shoulder (`inclination`, `width`)."""
+    if kind == "ArmholeSquare":
+        return polyline([0, 0], [inclination, 0], [inclination, width])
+    if kind == "ArmholeAngle":
+        return polyline([0, 0], [inclination * (1 - smoothing), smoothing * width], [inclination, width])
+    if kind == "ArmholeCurve":
+        return [_bezier([inclination, width], [0, 0], [[0.5, 0.2], [0.8, 0.35]]).reversed()]
+    raise UnsupportedDesign(f"armhole {kind!r} has no program yet")
+
+
+def cut_corner(panel: PanelDraft, corner: Interface, shape: list[Edge]) -> Interface:
+    """Cut `shape` into the corner of two chained straight edges of `panel`: the shape is moved (not turned) so
+    that its ends lie on the two edges, and replaces the corner between them. Returns the new edges' interface;
+    every interface of the panel that held a corner edge now holds what is left of it."""
+    first, second = corner.edges()
+    if np.allclose(first.start, second.end):  # chained the other way round: put the corner vertex in the middle
+        first, second = second, first
+    if shape[0].start[1] > shape[-1].end[1]:  # the shape from its lower end to its upper end
+        shape = [e.reversed() for e in reversed(shape)]
+    opening = shape[-1].end - shape[0].start
+    low, high, swapped = (first, second, False) if first.start[1] <= second.end[1] else (second, first, True)
+    # low(s) + opening = high(t): two linear equations in (s, t) for straight edges.
+    d_low, d_high = low.end - low.start, high.end - high.start
+    s, t = np.linalg.solve(np.stack([d_low, -d_high], axis=1), high.start - low.start - opening)
+    if not (-1e-6 <= s <= 1 + 1e-6 and -1e-6 <= t <= 1 + 1e-6):
+        raise ImpossibleDesign(f"the cut does not fit into the corner of {panel.name}")
+    shift = low.start + s * d_low - shape[0].start
+    placed = [e.moved(shift) for e in shape]
+    at_first, at_second = (t, s) if swapped else (s, t)
+    if swapped:
+        placed = [e.reversed() for e in reversed(placed)]
+    head = split_by_length(first, [at_first, 1 - at_first])[0]
+    tail = split_by_length(second, [at_second, 1 - at_second])[1]
+    head = replace(head, end=placed[0].start)
+    tail = replace(tail, start=placed[-1].end)
+    k = panel.index(first.key)
+    assert panel.edges[(k + 1) % len(panel.edges)].key == second.key, "corner edges must follow each other"
+    new = [head, *placed, tail]
+    if k + 1 < len(panel.edges):
+        panel.edges[k:k + 2] = new
+    else:  # the corner wraps around the loop's start
+        panel.edges[k:] = new[:-1]
+        panel.edges[0] = new[-1]
+    for interface in panel.interfaces.values():
+        for item in interface.items:
+            if item.panel is panel and item.key == first.key:
+                item.key = head.key
+            elif item.panel is panel and item.key == second.key:
+                item.key = tail.key
+    return panel.interface(placed)
+
+
+# ------------------------------------------------------------------------------------------------------
+# The shirt
+# ------------------------------------------------------------------------------------------------------
+
+
+def bodice_half(name: str, body: dict, design: dict) -> Component:
+    sleeve, collar, shirt = design["sleeve"], design["collar"], design["shirt"]
+    if not sleeve["sleeveless"]:
+        raise UnsupportedDesign("sleeves have no program yet")
+    if collar["component"]["style"]:
+        raise UnsupportedDesign(f"collar {collar['component']['style']!r} has no program yet")
+    front = TorsoHalf(f"{name}_ftorso", body, shirt, front=True).translate_by([0, 0, FRONT_TORSO_Z])
+    back = TorsoHalf(f"{name}_btorso", body, shirt, front=False).translate_by([0, 0, BACK_TORSO_Z])
+
+    # Armhole depth: a share above the body's, at most the side seam less 1 cm.
+    side_length = front.interfaces["shoulder_corner"].edges()[0].length()
+    depth_base = body["_armscye_depth"]
+    connecting = min(depth_base * (1 + sleeve["connecting_width"]), side_length - 1)
+    # Neckline width from the neck's to just inside the sleeve balance; depth from the bust line, limited by
+    # the centre line, and deepened by what the shoulder slope takes away at the neckline's corner.
+    max_width = body["_base_sleeve_balance"] - 2
+    if collar["width"] >= 0:
+        width = lerp(body["neck_w"], max_width, collar["width"])
+    else:
+        width = lerp(0, body["neck_w"], 1 + collar["width"])
+    slope = np.tan(np.deg2rad(body["_shoulder_incl"]))
+    depths = {}
+    for panel, key in ((front, "fc_depth"), (back, "bc_depth")):
+        limit = panel.interfaces["collar_corner"].edges()[1].length() - slope * panel.width_at(0) - 1
+        depths[key] = min(collar[key] * body["_bust_line"], limit) + slope * (panel.width_at(0) - width / 2)
+
+    balance = body["_base_sleeve_balance"] / 2
+    for panel in (front, back):
+        shape = armhole(sleeve["armhole_shape"], panel.width_at(connecting) - balance, connecting,
+                        sleeve["smoothing_coeff"])
+        cut_corner(panel, panel.interfaces["shoulder_corner"], shape).label(f"{name}_armhole")
+    for panel, prefix in ((front, "f"), (back, "b")):
+        shape = neckline(collar[f"{prefix}_collar"], depths[f"{prefix}c_depth"], width, collar[f"{prefix}c_angle"],
+                         collar[f"{prefix}_flip_curve"], collar[f"{prefix}_bezier_x"], collar[f"{prefix}_bezier_y"])
+        cut_corner(panel, panel.interfaces["collar_corner"], shape).label(f"{name}_collar")
+    half = Component([front, back])
+    half.sew(front.interfaces["shoulder"], back.interfaces["shoulder"])
+    half.sew(front.interfaces["outside"], back.interfaces["outside"])
+    half.interfaces = {"f_bottom": front.interfaces["bottom"], "b_bottom": back.interfaces["bottom"],
+                       "front_in": front.interfaces["inside"], "back_in": back.interfaces["inside"]}
+    return half
+
+
+def shirt(body: dict, design: dict, fitted: bool = False) -> Component:
+    if fitted:
+        raise UnsupportedDesign("the fitted bodice has no program yet")
+    if design["left"]["enable_asym"]:
+        raise UnsupportedDesign("asymmetric tops have no program yet")
+    if design["shirt"]["strapless"] and fitted:
+        raise UnsupportedDesign("strapless tops have no program yet")
+    right = bodice_half("right", body, design)
+    left = bodice_half("left", body, design).mirror()
+    top = Component(right.panels + left.panels, seams=right.seams + left.seams, length=right.panels[1].height())
+    top.sew(right.interfaces["front_in"], left.interfaces["front_in"])
+    top.sew(right.interfaces["back_in"], left.interfaces["back_in"])
+    top.interfaces = {"bottom": Interface.joined(right.interfaces["f_bottom"].reverse(), left.interfaces["f_bottom"],
+                                                 left.interfaces["b_bottom"].reverse(), right.interfaces["b_bottom"])}
+    return top
+
+
+UPPERS = {"Shirt": shirt, "FittedShirt": lambda body, design: shirt(body, design, fitted=True)}
