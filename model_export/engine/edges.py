@@ -233,8 +233,15 @@ def insert_v(edge: Edge, center: float, width: float, depth: float, right: bool 
         half = np.arcsin(min(width / (2 * radius), 1.0)) * radius / length  # half the opening, as a share of the arc
         bounds = (center / length - half, center / length + half)
         first, second = arc_point(edge, bounds[0]), arc_point(edge, bounds[1])
-    else:
-        raise ValueError("insert_v cuts straight edges and arcs")
+    else:  # a Bezier: the opening's ends as far along the curve on either side of the centre, chord = width
+        params, along, points = _bezier_table(edge)
+        lo, hi = 0.0, length
+        for _ in range(40):  # bisection on the half-length h: the chord grows with h on a gentle curve
+            h = (lo + hi) / 2
+            a, b = (np.array([np.interp(center + sign * h, along, points[:, i]) for i in (0, 1)]) for sign in (-1, 1))
+            lo, hi = (h, hi) if np.hypot(*(b - a)) < width else (lo, h)
+        bounds = tuple(float(np.interp(center + sign * h, along, params)) for sign in (-1, 1))
+        first, second = (bezier_point(edge, t) for t in bounds)
     at_start, at_end = bounds[0] <= END_SNAP, bounds[1] >= 1 - END_SNAP
     first = edge.start if at_start else first
     second = edge.end if at_end else second
@@ -243,10 +250,42 @@ def insert_v(edge: Edge, center: float, width: float, depth: float, right: bool 
     legs = [line(first, tip), line(tip, second)]
     pieces = []
     if not at_start:
-        piece = sub_arcs(edge, [0.0, bounds[0]])[0] if edge.arc else edge
-        pieces.append(replace(piece, end=first, key=new_key()))
+        pieces.append(replace(_sub_edge(edge, 0.0, bounds[0]), end=first, key=new_key()))
     pieces += legs
     if not at_end:
-        piece = sub_arcs(edge, [bounds[1], 1.0])[0] if edge.arc else edge
-        pieces.append(replace(piece, start=second, key=new_key()))
+        pieces.append(replace(_sub_edge(edge, bounds[1], 1.0), start=second, key=new_key()))
     return pieces, legs
+
+
+def _sub_edge(edge: Edge, t0: float, t1: float) -> Edge:
+    """The edge between two of its parameters (a share of the length for lines and arcs)."""
+    if edge.arc:
+        return sub_arcs(edge, [t0, t1])[0]
+    if edge.straight:
+        return replace(edge, start=edge.start + t0 * (edge.end - edge.start), end=edge.start + t1 * (edge.end - edge.start))
+    crop = _bezier_crop(np.vstack([edge.start, edge.controls, edge.end]), t0, t1)
+    return replace(edge, start=crop[0], end=crop[-1], controls=crop[1:-1])
+
+
+def _bezier_table(edge: Edge) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(parameters, arc length at each, points (m, 2)) along a Bezier edge, LENGTH_SAMPLES fine."""
+    points = edge.points()
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+    return np.linspace(0.0, 1.0, len(points)), along, points
+
+
+def bezier_point(edge: Edge, t: float) -> np.ndarray:
+    return curves.bezier_points(np.vstack([edge.start, edge.controls, edge.end]), np.array([t]))[0]
+
+
+def with_end(edge: Edge, end) -> Edge:
+    """The edge with its end moved and its curvature kept relative to the new chord (as GarmentCode keeps it)."""
+    end = np.asarray(end, dtype=np.float64)
+    if edge.straight:
+        return replace(edge, end=end)
+    relative = curves.absolute_to_relative(edge.start, edge.end, edge.controls)
+    return replace(edge, end=end, controls=curves.relative_to_absolute(edge.start, end, relative))
+
+
+def with_start(edge: Edge, start) -> Edge:
+    return with_end(edge.reversed(), start).reversed()

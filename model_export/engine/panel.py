@@ -16,7 +16,7 @@ import numpy as np
 from service.pattern import curves
 from service.pattern.placement import matrix_to_euler
 
-from .edges import Edge, split_by_length
+from .edges import Edge, split_by_length, with_end, with_start
 from .interfaces import Interface
 
 NORMAL_SAMPLES = 8  # points per curve when the loop's orientation is taken from its outline
@@ -60,6 +60,13 @@ class PanelDraft:
         pieces = split_by_length(self.edges[k], fractions)
         self.edges[k:k + 1] = pieces
         return pieces
+
+    def move_joint(self, key: int, point) -> None:
+        """Move the vertex where edge `key` ends (and the next edge starts), curvature kept relative."""
+        k = self.index(key)
+        following = (k + 1) % len(self.edges)
+        self.edges[k] = with_end(self.edges[k], point)
+        self.edges[following] = with_start(self.edges[following], point)
 
     def relabel(self, key: int, label: str) -> None:
         k = self.index(key)

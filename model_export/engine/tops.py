@@ -1,10 +1,10 @@
 """Upper garments: the straight shirt (front and back half-panels per side, sized to the bust), its armholes and
 necklines cut into the panels' corners.
 
-Built so far: `Shirt` without sleeves and without a collar piece (any of the seven necklines, any of the three
-armhole shapes), symmetric, with or without a waistband and a lower garment. Everything else about tops
-(sleeves, collars, hoods, lapels, the fitted bodice, strapless, the asymmetric left half) is reported as
-unsupported until its program exists.
+Built so far: `Shirt` and `FittedShirt` without sleeves and without a collar piece (any of the seven
+necklines, any of the three armhole shapes), symmetric, with or without a waistband and a lower garment.
+Everything else about tops (sleeves, collars, hoods, lapels, strapless, the asymmetric left half) is reported
+as unsupported until its program exists.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 from service.pattern import curves
 
 from .component import Component, ImpossibleDesign, UnsupportedDesign, lerp
-from .edges import Edge, arc_through, line, polyline, split_by_length
+from .edges import Edge, arc_through, curve_from_tangent, insert_v, line, polyline, split_by_length
 from .interfaces import Interface
 from .panel import PanelDraft
 
@@ -64,6 +64,100 @@ class TorsoHalf(PanelDraft):
         if dy < 0:
             dx, dy = -dx, -dy
         return level * dx / dy + self.width
+
+
+class FittedFrontHalf(PanelDraft):
+    """Half of a fitted bodice's front: sized to the bust, a side dart below the arm and a waist dart below the
+    bust point take it in to the waist; the top is narrowed to the shoulder."""
+
+    def __init__(self, name: str, body: dict) -> None:
+        bust_point = body["bust_points"] / 2
+        share = (body["bust"] - body["back_width"]) / 2 / body["bust"]
+        self.width = share * body["bust"]
+        waist = (body["waist"] - body["waist_back_width"]) / 2
+        slope = np.tan(np.deg2rad(body["_shoulder_incl"]))
+        shoulder_drop = slope * self.width
+        bottom_dart_width = (self.width - waist) * 2 / 3
+        max_len = body["waist_over_bust_line"] - slope * (self.width - body["shoulder_w"] / 2)
+        # The side is as long as the back's (the side dart takes up the difference).
+        front_back = (share - (0.5 - share)) * body["bust"]
+        side_len = body["waist_line"] - slope * (body["back_width"] / 2 - body["shoulder_w"] / 2) - slope * front_back
+        bottom, side, shoulder, inside = polyline([0, 0], [-self.width, 0], [-self.width, max_len],
+                                                  [0, max_len + shoulder_drop], [0, 0])
+        bust_line = body["waist_line"] - body["_bust_line"]
+        side_dart = max_len - side_len
+        sides, side_legs = insert_v(side, bust_line + side_dart / 2, side_dart, 0.75 * (self.width - bust_point))
+        bottoms, bottom_legs = insert_v(bottom, bust_point + bottom_dart_width / 2, bottom_dart_width, 0.9 * bust_line)
+        super().__init__(name, [*bottoms, *sides, shoulder, inside], label="body")
+        self.shoulder_w = body["shoulder_w"]
+        upper_side, lower_side = sides[-1], sides[0]
+        # Narrow the top to the shoulder, keeping the shoulder's slope; narrow the bottom to the waist.
+        narrow = self.width - body["shoulder_w"] / 2
+        self.move_joint(upper_side.key, upper_side.end + np.array([narrow, slope * narrow]))
+        self.move_joint(bottoms[-1].key, [-(waist + bottom_dart_width), bottoms[-1].end[1]])
+        side_pieces = [self.edge(lower_side.key), self.edge(upper_side.key)]
+        self.interfaces = {
+            "outside": self.interface(side_pieces),
+            "inside": self.interface([inside]),
+            "shoulder": self.interface([shoulder]),
+            "bottom": self.interface([bottoms[0], bottoms[-1]]),
+            "shoulder_corner": self.interface([side_pieces[-1], shoulder]),
+            "collar_corner": self.interface([shoulder, inside]),
+        }
+        self.inner_stitches = [(side_legs[0].key, side_legs[1].key), (bottom_legs[0].key, bottom_legs[1].key)]
+        self.translate_by([0, body["height"] - body["head_l"] - max_len - shoulder_drop, 0])
+
+    def width_at(self, level: float) -> float:
+        side = self.interfaces["outside"].edges()[-1]
+        dx, dy = side.end - side.start
+        if dy < 0:
+            dx, dy = -dx, -dy
+        return level * dx / dy + self.shoulder_w / 2
+
+
+class FittedBackHalf(PanelDraft):
+    """Half of a fitted bodice's back: a straight side, a slightly curved waist line with two darts."""
+
+    def __init__(self, name: str, body: dict) -> None:
+        self.width = body["back_width"] / 2
+        waist = body["waist_back_width"] / 2
+        waist_width = max(self.width, waist)
+        slope = np.tan(np.deg2rad(body["_shoulder_incl"]))
+        shoulder_drop = slope * self.width
+        length = body["waist_line"] - slope * (self.width - body["shoulder_w"] / 2)  # measured from the shoulder
+        bottom = curve_from_tangent([0, shoulder_drop / 4], [-waist_width, 0], start_tangent=(-1, 0))
+        lower, upper, shoulder, inside = polyline(bottom.end, [-self.width, body["waist_line"] - body["_bust_line"]],
+                                                  [-self.width, length], [0, length + shoulder_drop], bottom.start)
+        bottoms, darts = [bottom], []
+        side_adjustment = 0.0
+        if waist < self.width:  # two darts take in what the straight side does not
+            difference = waist_width - waist
+            side_adjustment = 0.0 if difference < 4 else difference / 6  # a small difference stays in the darts
+            dart_width = (difference - side_adjustment) / 2
+            depth = length - body["_bust_line"]
+            position = body["bum_points"] / 2
+            gap = position * 0.5
+            bottoms, outer = insert_v(bottom, position + gap / 2 + dart_width * 1.5, dart_width, 0.9 * depth)
+            inner_pieces, inner = insert_v(bottoms[0], position - gap / 2 + dart_width / 2, dart_width, depth)
+            bottoms = inner_pieces + bottoms[1:]
+            darts = [inner, outer]
+        super().__init__(name, [*bottoms, lower, upper, shoulder, inside], label="body")
+        if side_adjustment:
+            self.move_joint(bottoms[-1].key, bottoms[-1].end + np.array([side_adjustment, 0.0]))
+        legs = {leg.key for dart in darts for leg in dart}
+        self.interfaces = {
+            "outside": self.interface([lower, upper]),
+            "inside": self.interface([inside]),
+            "shoulder": self.interface([shoulder]),
+            "bottom": self.interface([self.edge(e.key) for e in bottoms if e.key not in legs]),
+            "shoulder_corner": self.interface([upper, shoulder]),
+            "collar_corner": self.interface([shoulder, inside]),
+        }
+        self.inner_stitches = [(a.key, b.key) for a, b in darts]
+        self.translate_by([0, body["height"] - body["head_l"] - length - shoulder_drop, 0])
+
+    def width_at(self, level: float) -> float:
+        return self.width
 
 
 # ------------------------------------------------------------------------------------------------------
@@ -170,14 +264,18 @@ def cut_corner(panel: PanelDraft, corner: Interface, shape: list[Edge]) -> Inter
 # ------------------------------------------------------------------------------------------------------
 
 
-def bodice_half(name: str, body: dict, design: dict) -> Component:
+def bodice_half(name: str, body: dict, design: dict, fitted: bool) -> Component:
     sleeve, collar, shirt = design["sleeve"], design["collar"], design["shirt"]
     if not sleeve["sleeveless"]:
         raise UnsupportedDesign("sleeves have no program yet")
     if collar["component"]["style"]:
         raise UnsupportedDesign(f"collar {collar['component']['style']!r} has no program yet")
-    front = TorsoHalf(f"{name}_ftorso", body, shirt, front=True).translate_by([0, 0, FRONT_TORSO_Z])
-    back = TorsoHalf(f"{name}_btorso", body, shirt, front=False).translate_by([0, 0, BACK_TORSO_Z])
+    if fitted:
+        front, back = FittedFrontHalf(f"{name}_ftorso", body), FittedBackHalf(f"{name}_btorso", body)
+    else:
+        front, back = TorsoHalf(f"{name}_ftorso", body, shirt, front=True), TorsoHalf(f"{name}_btorso", body, shirt, front=False)
+    front.translate_by([0, 0, FRONT_TORSO_Z])
+    back.translate_by([0, 0, BACK_TORSO_Z])
 
     # Armhole depth: a share above the body's, at most the side seam less 1 cm.
     side_length = front.interfaces["shoulder_corner"].edges()[0].length()
@@ -214,14 +312,12 @@ def bodice_half(name: str, body: dict, design: dict) -> Component:
 
 
 def shirt(body: dict, design: dict, fitted: bool = False) -> Component:
-    if fitted:
-        raise UnsupportedDesign("the fitted bodice has no program yet")
     if design["left"]["enable_asym"]:
         raise UnsupportedDesign("asymmetric tops have no program yet")
     if design["shirt"]["strapless"] and fitted:
         raise UnsupportedDesign("strapless tops have no program yet")
-    right = bodice_half("right", body, design)
-    left = bodice_half("left", body, design).mirror()
+    right = bodice_half("right", body, design, fitted)
+    left = bodice_half("left", body, design, fitted).mirror()
     top = Component(right.panels + left.panels, seams=right.seams + left.seams, length=right.panels[1].height())
     top.sew(right.interfaces["front_in"], left.interfaces["front_in"])
     top.sew(right.interfaces["back_in"], left.interfaces["back_in"])
