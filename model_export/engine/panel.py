@@ -68,6 +68,13 @@ class PanelDraft:
         self.edges[k] = with_end(self.edges[k], point)
         self.edges[following] = with_start(self.edges[following], point)
 
+    def move_vertex(self, key: int, at_end: bool, point) -> None:
+        """Move the start or end vertex of edge `key`, with the neighbouring edge that shares it."""
+        if at_end:
+            self.move_joint(key, point)
+        else:
+            self.move_joint(self.edges[self.index(key) - 1].key, point)
+
     def relabel(self, key: int, label: str) -> None:
         k = self.index(key)
         self.edges[k] = self.edges[k].labelled(label)

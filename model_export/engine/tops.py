@@ -2,9 +2,9 @@
 necklines cut into the panels' corners.
 
 Built so far: `Shirt` and `FittedShirt` without sleeves and without a collar piece (any of the seven
-necklines, any of the three armhole shapes), symmetric, with or without a waistband and a lower garment.
-Everything else about tops (sleeves, collars, hoods, lapels, strapless, the asymmetric left half) is reported
-as unsupported until its program exists.
+necklines, any of the three armhole shapes), strapless (fitted), with an asymmetric left half, with or without
+a waistband and a lower garment. Sleeves and collar pieces (turtle neck, lapel, hood) are reported as
+unsupported until their programs exist.
 """
 
 from __future__ import annotations
@@ -266,9 +266,10 @@ def cut_corner(panel: PanelDraft, corner: Interface, shape: list[Edge]) -> Inter
 
 def bodice_half(name: str, body: dict, design: dict, fitted: bool) -> Component:
     sleeve, collar, shirt = design["sleeve"], design["collar"], design["shirt"]
-    if not sleeve["sleeveless"]:
+    strapless = shirt["strapless"] and fitted  # GarmentCode makes strapless tops fitted only; they have no sleeves
+    if not sleeve["sleeveless"] and not strapless:
         raise UnsupportedDesign("sleeves have no program yet")
-    if collar["component"]["style"]:
+    if collar["component"]["style"] and not strapless:
         raise UnsupportedDesign(f"collar {collar['component']['style']!r} has no program yet")
     if fitted:
         front, back = FittedFrontHalf(f"{name}_ftorso", body), FittedBackHalf(f"{name}_btorso", body)
@@ -290,34 +291,77 @@ def bodice_half(name: str, body: dict, design: dict, fitted: bool) -> Component:
         width = lerp(0, body["neck_w"], 1 + collar["width"])
     slope = np.tan(np.deg2rad(body["_shoulder_incl"]))
     depths = {}
-    for panel, key in ((front, "fc_depth"), (back, "bc_depth")):
+    for panel, key, prefix in ((front, "fc_depth", "f"), (back, "bc_depth", "b")):
         limit = panel.interfaces["collar_corner"].edges()[1].length() - slope * panel.width_at(0) - 1
-        depths[key] = min(collar[key] * body["_bust_line"], limit) + slope * (panel.width_at(0) - width / 2)
+        depths[f"{prefix}_strapless"] = min(collar[key] * body["_bust_line"], limit)
+        depths[key] = depths[f"{prefix}_strapless"] + slope * (panel.width_at(0) - width / 2)
 
     balance = body["_base_sleeve_balance"] / 2
-    for panel in (front, back):
-        shape = armhole(sleeve["armhole_shape"], panel.width_at(connecting) - balance, connecting,
-                        sleeve["smoothing_coeff"])
-        cut_corner(panel, panel.interfaces["shoulder_corner"], shape).label(f"{name}_armhole")
-    for panel, prefix in ((front, "f"), (back, "b")):
-        shape = neckline(collar[f"{prefix}_collar"], depths[f"{prefix}c_depth"], width, collar[f"{prefix}c_angle"],
-                         collar[f"{prefix}_flip_curve"], collar[f"{prefix}_bezier_x"], collar[f"{prefix}_bezier_y"])
-        cut_corner(panel, panel.interfaces["collar_corner"], shape).label(f"{name}_collar")
     half = Component([front, back])
-    half.sew(front.interfaces["shoulder"], back.interfaces["shoulder"])
+    if strapless:
+        _strapless(front, back, body, connecting, depths["f_strapless"], depths["b_strapless"])
+    else:
+        for panel in (front, back):
+            shape = armhole(sleeve["armhole_shape"], panel.width_at(connecting) - balance, connecting,
+                            sleeve["smoothing_coeff"])
+            cut_corner(panel, panel.interfaces["shoulder_corner"], shape).label(f"{name}_armhole")
+        for panel, prefix in ((front, "f"), (back, "b")):
+            shape = neckline(collar[f"{prefix}_collar"], depths[f"{prefix}c_depth"], width, collar[f"{prefix}c_angle"],
+                             collar[f"{prefix}_flip_curve"], collar[f"{prefix}_bezier_x"], collar[f"{prefix}_bezier_y"])
+            cut_corner(panel, panel.interfaces["collar_corner"], shape).label(f"{name}_collar")
+        half.sew(front.interfaces["shoulder"], back.interfaces["shoulder"])
     half.sew(front.interfaces["outside"], back.interfaces["outside"])
     half.interfaces = {"f_bottom": front.interfaces["bottom"], "b_bottom": back.interfaces["bottom"],
                        "front_in": front.interfaces["inside"], "back_in": back.interfaces["inside"]}
     return half
 
 
+def _strapless(front: PanelDraft, back: PanelDraft, body: dict, out_depth: float, front_depth: float,
+               back_depth: float) -> None:
+    """Lower the top of both panels: `out_depth` at the side (the armhole's depth, less what the shoulder slope
+    already takes at the back), the given depths at the centre; the front's side loses as much length as the
+    back's so that the side seams still match. The new top edges are labelled `strapless_top`."""
+    slope = np.tan(np.deg2rad(body["_shoulder_incl"]))
+    out_depth -= slope * (back.width_at(0) - body["_base_sleeve_balance"] / 2)
+    _lower_top(back, out_depth, back_depth)
+    length = lambda panel: sum(e.length() for e in panel.interfaces["outside"].edges())  # noqa: E731
+    _lower_top(front, out_depth, front_depth, remove=length(front) - length(back))
+    for panel in (front, back):
+        panel.interfaces["shoulder"].label("strapless_top")
+
+
+def _lower_top(panel: PanelDraft, out_level: float, in_level: float, remove: float | None = None) -> None:
+    top = panel.interfaces["shoulder"].edges()[0]
+    lowest = min(top.start[1], top.end[1])
+    inner_at_end = top.end[1] > top.start[1]  # the centre-line end is the higher one
+    inner, outer = (top.end, top.start) if inner_at_end else (top.start, top.end)
+    side = panel.interfaces["outside"].edges()[-1]
+    bottom = side.end if np.allclose(side.start, outer) else side.start
+    if remove is not None:  # lower by as much side length as `remove`
+        sin = abs(outer[1] - bottom[1]) / side.length()
+        out_level += (remove - out_level / sin) * sin
+    cotan = abs(outer[0] - bottom[0]) / abs(outer[1] - bottom[1])
+    new_inner = np.array([inner[0], lowest - in_level])
+    new_outer = np.array([outer[0] - out_level * cotan, lowest - out_level])
+    panel.move_vertex(top.key, at_end=inner_at_end, point=new_inner)
+    panel.move_vertex(top.key, at_end=not inner_at_end, point=new_outer)
+
+
+def asymmetric_left(design: dict) -> tuple[dict, dict]:
+    """(the right half's design, the left half's) of an asymmetric top: the left takes its own shirt, collar and
+    sleeve values but the right's length and neckline depths, and neither side has a collar piece."""
+    right = {**design, "collar": {**design["collar"], "component": {**design["collar"]["component"], "style": None}}}
+    left = {**design, **design["left"]}
+    left["shirt"] = {**design["left"]["shirt"], "length": design["shirt"]["length"]}
+    left["collar"] = {**design["left"]["collar"], "fc_depth": design["collar"]["fc_depth"],
+                      "bc_depth": design["collar"]["bc_depth"], "component": {"style": None}}
+    return right, left
+
+
 def shirt(body: dict, design: dict, fitted: bool = False) -> Component:
-    if design["left"]["enable_asym"]:
-        raise UnsupportedDesign("asymmetric tops have no program yet")
-    if design["shirt"]["strapless"] and fitted:
-        raise UnsupportedDesign("strapless tops have no program yet")
-    right = bodice_half("right", body, design, fitted)
-    left = bodice_half("left", body, design, fitted).mirror()
+    right_design, left_design = asymmetric_left(design) if design["left"]["enable_asym"] else (design, design)
+    right = bodice_half("right", body, right_design, fitted)
+    left = bodice_half("left", body, left_design, fitted).mirror()
     top = Component(right.panels + left.panels, seams=right.seams + left.seams, length=right.panels[1].height())
     top.sew(right.interfaces["front_in"], left.interfaces["front_in"])
     top.sew(right.interfaces["back_in"], left.interfaces["back_in"])
