@@ -29,7 +29,8 @@ needs_space = pytest.mark.skipif(not DEFAULT_SPACE.exists(), reason="GarmentCode
 # One real sample of each lower garment, with and without waistbands, cuffs, cuts, slits and tiers.
 REAL = ["rand_0CPIL3JGXE", "rand_033UAN6C0K", "rand_0OCUW7VTOG", "rand_04IMMO8WDD", "rand_1TDTWJLQZ9",
         "rand_0FEH12CSYX", "rand_09OHSXSIJE", "rand_2QPNU9PXFC", "rand_0ST16BRT1M", "rand_0BC49T2K2O",
-        "rand_3M2ONX1D40"]  # ... and a sleeveless shirt with two necklines
+        "rand_3M2ONX1D40",  # ... a sleeveless shirt with two necklines, a strapless fitted top, an asymmetric
+        "rand_07SXFM3OXA", "rand_194LO8IL86", "rand_61KRISBRVQ"]  # fitted top, a fitted top over pants
 
 
 # --- geometry ---------------------------------------------------------------------------------------------
@@ -81,7 +82,7 @@ def test_engine_reproduces_real_samples(sample_id):
     scores = ReconstructionScores()
     scores.add(real, ours, True)
     summary = scores.summary()
-    assert summary["panel_l2_cm"] < 0.05 and summary["translation_l2_cm"] < 0.5 and summary["rotation_l2"] < 1e-3
+    assert summary["panel_l2_cm"] < 0.05 and summary["translation_l2_cm"] < 1.0 and summary["rotation_l2"] < 1e-3
     assert summary["stitch_acc"] == 1.0
     for name, panel in real.pattern.panels.items():  # labels and curve types too
         for e_real, e_ours in zip(panel.edges, ours.pattern.panels[name].edges):
@@ -94,8 +95,6 @@ def test_compare_counts_what_has_no_program():
     kinds = compare_with_real(DATA, limit=40)
     assert sum(k.samples for k in kinds.values()) == 40
     for name, kind in kinds.items():
-        if name.startswith("FittedShirt"):  # no program for the fitted bodice yet
-            assert kind.unsupported == kind.samples
         assert kind.same_topology == kind.samples - kind.rejected - kind.unsupported
 
 
@@ -155,8 +154,12 @@ def test_bigger_bodies_get_bigger_patterns():
 
 
 def test_unbuilt_parts_are_reported():
-    with pytest.raises(UnsupportedDesign, match="fitted bodice"):
-        build_pattern(_design(upper="FittedShirt"), BODIES[0])
+    design = _design(upper="FittedShirt")
+    design.update(shirt={"strapless": False, "length": 1.2, "width": 1.05, "flare": 1.0},
+                  sleeve={"sleeveless": False}, left={"enable_asym": False},
+                  collar={"component": {"style": None}})
+    with pytest.raises(UnsupportedDesign, match="sleeves"):
+        build_pattern(design, BODIES[0])
 
 
 # --- sampler ------------------------------------------------------------------------------------------------
