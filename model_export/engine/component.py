@@ -66,10 +66,11 @@ class Component:
         boxes = [p.bbox_3d() for p in self.panels]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
-    def place_by_interface(self, own: Interface, other: Interface, gap: float, align_left: bool = False) -> None:
+    def place_by_interface(self, own: Interface, other: Interface, gap: float, align_left: bool = False,
+                           align_top: bool = False) -> None:
         """Move the part so that the centre of `own` sits `gap` cm from the centre of `other`, on the side where
-        `own` lies from the part's centre (a skirt's top: above it). `align_left`: line up the interfaces'
-        leftmost points (largest x) instead of their centres along x."""
+        `own` lies from the part's centre (a skirt's top: above it). `align_left` / `align_top`: line up the
+        interfaces' leftmost points (largest x) / tops instead of their centres along that axis."""
         lo, hi = self.bbox_3d()
         own_lo, own_hi = own.bbox()
         other_lo, other_hi = other.bbox()
@@ -77,6 +78,8 @@ class Component:
         direction = own_point - (lo + hi) / 2
         if align_left:
             own_point[0], other_point[0] = own_hi[0], other_hi[0]
+        if align_top:
+            own_point[1], other_point[1] = own_hi[1], other_hi[1]
         self.translate_by(other_point - (own_point + gap * direction / np.linalg.norm(direction)))
 
     def place_below(self, other: "Component", gap: float) -> None:

@@ -105,7 +105,7 @@ def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str 
             panels[panel.name] = panel.assembly()
             stitches += [[side(panel.name, a), side(panel.name, b)] for a, b in panel.inner_stitches]
     for seam in [s for c in components for s in c.seams] + joins:
-        stitches += [[side(*a), side(*b)] for a, b in seam.pairs()]
+        stitches += [[side(*a), side(*b)] + (["right_wrong"] if right_wrong else []) for a, b, right_wrong in seam.pairs()]
     spec = {
         "pattern": {"panels": panels, "stitches": stitches, "panel_order": sorted(panels)},
         "parameters": {},

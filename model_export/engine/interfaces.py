@@ -10,7 +10,7 @@ Interfaces change in place (reversal, flipping, splits), as a seam changes the p
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,6 +31,7 @@ class InterfaceEdge:
     key: int
     flipped: bool = False  # runs against the interface's direction
     ruffle: float = 1.0  # gathering: the edge's length is `ruffle` times what it is sewn to
+    right_wrong: bool = False  # sewn with its right side to the other edge's wrong side (a lapel's turn-back)
 
     @property
     def edge(self) -> Edge:
@@ -49,7 +50,7 @@ class Interface:
     @classmethod
     def joined(cls, *interfaces: "Interface") -> "Interface":
         """One interface running through the given ones in order (their items copied)."""
-        return cls([InterfaceEdge(i.panel, i.key, i.flipped, i.ruffle) for inter in interfaces for i in inter.items])
+        return cls([replace(i) for inter in interfaces for i in inter.items])
 
     def __len__(self) -> int:
         return len(self.items)
@@ -71,14 +72,22 @@ class Interface:
             self.flip_edges()
         return self
 
+    def set_right_wrong(self, right_wrong: bool = True) -> "Interface":
+        for item in self.items:
+            item.right_wrong = right_wrong
+        return self
+
     def flip_edges(self) -> "Interface":
         for item in self.items:
             item.flipped = not item.flipped
         return self
 
     def label(self, label: str) -> None:
+        """Label the interface's edges. An edge a later seam split is no longer in its panel and stays unlabelled,
+        as GarmentCode's labels (set on the edge objects of the interface) do not reach the pieces either."""
         for item in self.items:
-            item.panel.relabel(item.key, label)
+            if any(e.key == item.key for e in item.panel.edges):
+                item.panel.relabel(item.key, label)
 
     def points_3d(self) -> np.ndarray:
         """Points of the linearized edges in world coordinates (m, 3)."""
@@ -108,7 +117,7 @@ class Interface:
                 if item.flipped:
                     share = 1 - share
                 pieces = item.panel.split_edge(item.key, [share, 1 - share])
-                new_items = [InterfaceEdge(item.panel, p.key, item.flipped, item.ruffle) for p in pieces]
+                new_items = [replace(item, key=p.key) for p in pieces]
                 if item.flipped:
                     new_items.reverse()
                 self.items[k:k + 1] = new_items
@@ -133,6 +142,7 @@ class Seam:
             first.split_at_fractions(f2, tol)
             second.split_at_fractions(f1, tol)
 
-    def pairs(self) -> list[tuple[tuple[str, int], tuple[str, int]]]:
-        """((panel, edge key), (panel, edge key)) per stitch, in order."""
-        return [((a.panel.name, a.key), (b.panel.name, b.key)) for a, b in zip(self.first.items, self.second.items)]
+    def pairs(self) -> list[tuple[tuple[str, int], tuple[str, int], bool]]:
+        """((panel, edge key), (panel, edge key), right_wrong) per stitch, in order; right_wrong when either side asks."""
+        return [((a.panel.name, a.key), (b.panel.name, b.key), a.right_wrong or b.right_wrong)
+                for a, b in zip(self.first.items, self.second.items)]

@@ -14,12 +14,23 @@ from __future__ import annotations
 import numpy as np
 
 from service.pattern import curves
-from service.pattern.placement import matrix_to_euler
 
 from .edges import Edge, split_by_length, with_end, with_start
 from .interfaces import Interface
 
 NORMAL_SAMPLES = 8  # points per curve when the loop's orientation is taken from its outline
+
+
+def intrinsic_xyz_degrees(matrix: np.ndarray) -> np.ndarray:
+    """(a, b, c) with matrix = Rx(a) Ry(b) Rz(c), in degrees: the Euler angles GarmentCode writes (scipy's
+    intrinsic 'XYZ'). For a turn about one axis they equal `service.pattern.placement`'s angles."""
+    m = matrix
+    b = np.arcsin(np.clip(m[0, 2], -1.0, 1.0))
+    if abs(m[0, 2]) < 1 - 1e-12:
+        a, c = np.arctan2(-m[1, 2], m[2, 2]), np.arctan2(-m[0, 1], m[0, 0])
+    else:  # gimbal lock: put it all in a
+        a, c = np.arctan2(m[2, 1], m[1, 1]), 0.0
+    return np.rad2deg(np.array([a, b, c])) + 0.0  # + 0.0: no negative zeros in the JSON
 
 
 class PanelDraft:
@@ -163,7 +174,7 @@ class PanelDraft:
             edges.append(item)
         panel = {
             "translation": translation.tolist(),
-            "rotation": matrix_to_euler(self.rotation).tolist(),
+            "rotation": intrinsic_xyz_degrees(self.rotation).tolist(),
             "vertices": [(e.start + shift).tolist() for e in self.edges],
             "edges": edges,
         }

@@ -13,12 +13,12 @@ from dataclasses import replace
 
 import numpy as np
 
-from service.pattern import curves
-
 from .component import Component, ImpossibleDesign, UnsupportedDesign, lerp
-from .edges import Edge, arc_through, curve_from_tangent, insert_v, line, polyline, split_by_length
+from .edges import Edge, curve_from_tangent, insert_v, polyline, split_by_length
+from .shapes import armhole, neckline
 from .interfaces import Interface
 from .panel import PanelDraft
+from . import collars, sleeves
 
 FRONT_TORSO_Z, BACK_TORSO_Z = 30.0, -25.0
 
@@ -160,63 +160,6 @@ class FittedBackHalf(PanelDraft):
         return self.width
 
 
-# ------------------------------------------------------------------------------------------------------
-# Shapes cut into the corners: necklines (from the centre line, (0, 0), down and out) and armholes
-# ------------------------------------------------------------------------------------------------------
-
-
-def _bezier(start, end, relative) -> Edge:
-    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
-    controls = curves.relative_to_absolute(start, end, np.asarray(relative, dtype=np.float64).reshape(-1, 2))
-    return Edge(start, end, controls)
-
-
-def _arc_by_angle(start, end, angle: float, right: bool) -> Edge:
-    """The arc from start to end spanning `angle` radians (> pi: the long way round)."""
-    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
-    large = angle > np.pi
-    a = 2 * np.pi - angle if large else angle
-    radius, to_center = 1 / np.sin(a / 2) / 2, 1 / np.tan(a / 2) / 2  # relative to the chord
-    sagitta = (radius + to_center) if large else (radius - to_center)
-    middle = (start + end) / 2 + (-sagitta if right else sagitta) * curves.left_normal(end - start)
-    return arc_through(start, end, middle)
-
-
-def neckline(kind: str, depth: float, width: float, angle: float, flip: bool, x: float, y: float) -> list[Edge]:
-    """Half a neckline of `width` (the whole opening) and `depth`, from the centre top (0, 0)."""
-    corner = [width / 2, -depth]
-    if kind == "VNeckHalf":
-        return [line([0, 0], corner)]
-    if kind == "SquareNeckHalf":
-        return polyline([0, 0], [0, -depth], corner)
-    if kind == "TrapezoidNeckHalf":
-        if abs(angle - 180) < 1 or abs(angle) < 1:
-            return [line([0, 0], corner)]
-        bottom_x = -depth * np.cos(np.deg2rad(angle)) / np.sin(np.deg2rad(angle))
-        return [line([0, 0], corner)] if bottom_x > width / 2 else polyline([0, 0], [bottom_x, -depth], corner)
-    if kind == "CurvyNeckHalf":
-        sign = -1 if flip else 1
-        return [_bezier([0, 0], corner, [[0.4, sign * 0.3], [0.8, -sign * 0.3]])]
-    if kind == "CircleArcNeckHalf":
-        return [_arc_by_angle([0, 0], corner, np.deg2rad(angle), right=not flip)]
-    if kind == "CircleNeckHalf":  # half of the arc through both top corners and the bottom of the opening
-        return [split_by_length(arc_through([0, 0], [width, 0], corner), [0.5, 0.5])[0]]
-    if kind == "Bezier2NeckHalf":
-        return [_bezier([0, 0], corner, [[x, (1 if flip else -1) * y]])]
-    raise UnsupportedDesign(f"neckline {kind!r} has no program yet")
-
-
-def armhole(kind: str, inclination: float, width: float, smoothing: float) -> list[Edge]:
-    """The armhole cut-out from the side seam (0, 0) up and in to the shoulder (`inclination`, `width`)."""
-    if kind == "ArmholeSquare":
-        return polyline([0, 0], [inclination, 0], [inclination, width])
-    if kind == "ArmholeAngle":
-        return polyline([0, 0], [inclination * (1 - smoothing), smoothing * width], [inclination, width])
-    if kind == "ArmholeCurve":
-        return [_bezier([inclination, width], [0, 0], [[0.5, 0.2], [0.8, 0.35]]).reversed()]
-    raise UnsupportedDesign(f"armhole {kind!r} has no program yet")
-
-
 def cut_corner(panel: PanelDraft, corner: Interface, shape: list[Edge]) -> Interface:
     """Cut `shape` into the corner of two chained straight edges of `panel`: the shape is moved (not turned) so
     that its ends lie on the two edges, and replaces the corner between them. Returns the new edges' interface;
@@ -267,10 +210,9 @@ def cut_corner(panel: PanelDraft, corner: Interface, shape: list[Edge]) -> Inter
 def bodice_half(name: str, body: dict, design: dict, fitted: bool) -> Component:
     sleeve, collar, shirt = design["sleeve"], design["collar"], design["shirt"]
     strapless = shirt["strapless"] and fitted  # GarmentCode makes strapless tops fitted only; they have no sleeves
-    if not sleeve["sleeveless"] and not strapless:
-        raise UnsupportedDesign("sleeves have no program yet")
-    if collar["component"]["style"] and not strapless:
-        raise UnsupportedDesign(f"collar {collar['component']['style']!r} has no program yet")
+    style = collar["component"]["style"]
+    if style and style not in collars.COLLARS and not strapless:
+        raise UnsupportedDesign(f"collar {style!r} has no program yet")
     if fitted:
         front, back = FittedFrontHalf(f"{name}_ftorso", body), FittedBackHalf(f"{name}_btorso", body)
     else:
@@ -300,19 +242,51 @@ def bodice_half(name: str, body: dict, design: dict, fitted: bool) -> Component:
     half = Component([front, back])
     if strapless:
         _strapless(front, back, body, connecting, depths["f_strapless"], depths["b_strapless"])
-    else:
+    elif sleeve["sleeveless"]:
         for panel in (front, back):
             shape = armhole(sleeve["armhole_shape"], panel.width_at(connecting) - balance, connecting,
                             sleeve["smoothing_coeff"])
             cut_corner(panel, panel.interfaces["shoulder_corner"], shape).label(f"{name}_armhole")
-        for panel, prefix in ((front, "f"), (back, "b")):
-            shape = neckline(collar[f"{prefix}_collar"], depths[f"{prefix}c_depth"], width, collar[f"{prefix}c_angle"],
-                             collar[f"{prefix}_flip_curve"], collar[f"{prefix}_bezier_x"], collar[f"{prefix}_bezier_y"])
-            cut_corner(panel, panel.interfaces["collar_corner"], shape).label(f"{name}_collar")
+    else:
+        front_hole, back_hole, arm = sleeves.sleeve(name, body, design, front.width_at(connecting),
+                                                    back.width_at(connecting), connecting)
+        front_cut = cut_corner(front, front.interfaces["shoulder_corner"], front_hole)
+        back_cut = cut_corner(back, back.interfaces["shoulder_corner"], back_hole)
+        armhole_seam = Interface.joined(front_cut.reverse(True), back_cut.reverse())
+        half.sew(arm.interfaces["in"], armhole_seam)
+        # GarmentCode's placement heuristic for arm poses of 30-60 degrees: the cap slightly into the armhole.
+        arm.place_by_interface(arm.interfaces["in"], armhole_seam, gap=-1 - body["arm_pose_angle"] / 10, align_top=True)
+        half.panels += arm.panels
+        half.seams += arm.seams
+        for cut in (front_cut, back_cut):
+            cut.label(f"{name}_armhole")
+    front_in, back_in = front.interfaces["inside"], back.interfaces["inside"]
+    if not strapless:
+        if style:
+            # The collar pieces read the neckline's width and depths in cm, as evaluated above.
+            sized = {**collar, "width": width, "fc_depth": depths["fc_depth"], "bc_depth": depths["bc_depth"]}
+            front_shape, back_shape, piece = collars.COLLARS[style](name, body, {**design, "collar": sized})
+        else:
+            front_shape, back_shape = (
+                neckline(collar[f"{p}_collar"], depths[f"{p}c_depth"], width, collar[f"{p}c_angle"],
+                         collar[f"{p}_flip_curve"], collar[f"{p}_bezier_x"], collar[f"{p}_bezier_y"]) for p in "fb")
+            piece = None
+        front_cut = cut_corner(front, front.interfaces["collar_corner"], front_shape)
+        back_cut = cut_corner(back, back.interfaces["collar_corner"], back_shape)
+        if piece is not None:
+            half.sew(Interface.joined(front_cut, back_cut), piece.interfaces["bottom"])
+            half.panels += piece.panels
+            half.seams += piece.seams
+            if "front" in piece.interfaces:
+                front_in = Interface.joined(front.interfaces["inside"], piece.interfaces["front"])
+            if "back" in piece.interfaces:
+                back_in = Interface.joined(back.interfaces["inside"], piece.interfaces["back"])
+        for cut in (front_cut, back_cut):
+            cut.label(f"{name}_collar")
         half.sew(front.interfaces["shoulder"], back.interfaces["shoulder"])
     half.sew(front.interfaces["outside"], back.interfaces["outside"])
     half.interfaces = {"f_bottom": front.interfaces["bottom"], "b_bottom": back.interfaces["bottom"],
-                       "front_in": front.interfaces["inside"], "back_in": back.interfaces["inside"]}
+                       "front_in": front_in, "back_in": back_in}
     return half
 
 
