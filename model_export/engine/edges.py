@@ -185,15 +185,9 @@ def split_by_length(edge: Edge, fractions) -> list[Edge]:
         cuts = [edge.start + f * (edge.end - edge.start) for f in cumulative]
         points = [edge.start, *cuts, edge.end]
         return [replace(edge, start=a, end=b, key=new_key()) for a, b in zip(points[:-1], points[1:])]
-    sampled = edge.points()  # (m, 2) at evenly spaced parameters
-    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(sampled, axis=0).T))])
-    params = np.interp(cumulative * along[-1], along, np.linspace(0.0, 1.0, len(sampled)))
-    bounds = [0.0, *params.tolist(), 1.0]
-    polygon = np.vstack([edge.start, edge.controls, edge.end])
-    pieces = []
-    for t0, t1 in zip(bounds[:-1], bounds[1:]):
-        crop = _bezier_crop(polygon, t0, t1)
-        pieces.append(replace(edge, start=crop[0], end=crop[-1], controls=crop[1:-1], key=new_key()))
+    table, along, _ = _bezier_table(edge)
+    bounds = [0.0, *np.interp(cumulative * along[-1], along, table).tolist(), 1.0]
+    pieces = [replace(_sub_edge(edge, t0, t1), key=new_key()) for t0, t1 in zip(bounds[:-1], bounds[1:])]
     # The pieces share their cut points exactly, and the outer ends stay the edge's own.
     pieces[0] = replace(pieces[0], start=edge.start)
     pieces[-1] = replace(pieces[-1], end=edge.end)

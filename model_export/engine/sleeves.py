@@ -23,6 +23,7 @@ from .component import Component
 from .edges import Edge, _bezier_crop, line, polyline
 from .interfaces import Interface
 from .panel import PanelDraft
+from .shapes import bezier
 
 SLEEVE_Z = 15.0
 MIN_SLEEVE_LENGTH_CM = 5.0
@@ -61,10 +62,6 @@ def extend_edges(edges: list[Edge], factor: float) -> list[Edge]:
     axis = (edges[-1].end - origin) / np.linalg.norm(edges[-1].end - origin)
     stretch = lambda p: p + (factor - 1) * ((p - origin) @ axis) * axis  # noqa: E731
     return [_relative_move(e, stretch(e.start), stretch(e.end)) for e in edges]
-
-
-def _cubic(start, c1, c2, end) -> Edge:
-    return Edge(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64), np.array([c1, c2], dtype=np.float64))
 
 
 _BASIS_LENGTH = curves.bernstein(3, np.linspace(0.0, 1.0, LENGTH_SAMPLES))  # (L, 4): points along the cubic
@@ -113,7 +110,7 @@ def match_tangents(edge: Edge, tangent_start, tangent_end, target_length: float)
         return values[0], (values[1:] - values[0]) / FD_STEP
 
     s = minimize(value_and_gradient, np.zeros(5), jac=True, method="L-BFGS-B", options=FIT_OPTIONS).x
-    return _cubic(polygon[0], polygon[1] + s[0:2], polygon[2] + s[2:4], polygon[3] + direction * s[4])
+    return Edge(polygon[0], polygon[3] + direction * s[4], np.array([polygon[1] + s[0:2], polygon[2] + s[2:4]]))
 
 
 @lru_cache(maxsize=256)  # the left half of a symmetric top asks for the right's shapes again (edges are immutable)
@@ -122,11 +119,10 @@ def armhole_and_cap(inclination: float, width: float, angle: float, mix: float) 
     sews into it, for a sleeve resting `angle` radians from the body; `mix` turns the cap's underarm end
     toward straight down (> 0) or sideways (< 0))."""
     top = np.array([inclination, width])
-    hole = Edge(top, np.zeros(2), curves.relative_to_absolute(top, np.zeros(2), np.array(CAP_CONTROLS)))
+    hole = bezier(top, np.zeros(2), CAP_CONTROLS)
     down = np.array([0.0, -1.0])
     flipped = [CAP_CONTROLS[0], [CAP_CONTROLS[1][0], -CAP_CONTROLS[1][1]]]
-    end = top + down * float(np.hypot(*top))
-    cap = Edge(top, end, curves.relative_to_absolute(top, end, np.array(flipped)))
+    cap = bezier(top, top + down * float(np.hypot(*top)), flipped)
     cap = rotate_edges([cap], -angle)[0]
     rotated = (cap.end - cap.start) / np.linalg.norm(cap.end - cap.start)
     target = (1 - mix) * rotated + (mix * down if mix > 0 else -mix * np.array([-1.0, 0.0]))
