@@ -148,6 +148,29 @@ def test_patterns_follow_the_body(body):
     assert not validate_specification(spec)
 
 
+SHIRT = {
+    "shirt": {"strapless": False, "length": 1.2, "width": 1.05, "flare": 1.0},
+    "sleeve": {"sleeveless": True, "armhole_shape": "ArmholeCurve", "connecting_width": 0.2, "smoothing_coeff": 0.25},
+    "collar": {"f_collar": "CircleNeckHalf", "b_collar": "CircleNeckHalf", "width": 0.2, "fc_depth": 0.4, "bc_depth": 0.2,
+               "fc_angle": 95, "bc_angle": 95, "f_bezier_x": 0.3, "f_bezier_y": 0.55, "b_bezier_x": 0.15,
+               "b_bezier_y": 0.1, "f_flip_curve": False, "b_flip_curve": False, "component": {"style": None}},
+    "left": {"enable_asym": False},
+}
+
+
+@pytest.mark.parametrize("body", BODIES[:3], ids=["body0", "body1", "body2"])
+def test_a_straight_shirt_follows_the_bust(body):
+    # A straight shirt (no flare) is its bust girth times its width ease all the way down to the hem.
+    spec = parse_specification(build_pattern({**_design(upper="Shirt", bottom=None), **SHIRT}, body))
+    hem = 0.0
+    for name, panel in spec.pattern.panels.items():
+        v = np.asarray(panel.vertices)
+        hem += sum(float(np.hypot(*(v[e.endpoints[1]] - v[e.endpoints[0]]))) for e in panel.edges
+                   if abs(v[e.endpoints[0]][1]) < 1e-6 and abs(v[e.endpoints[1]][1]) < 1e-6)
+    assert abs(hem - 1.05 * body["bust"]) < 0.05
+    assert {"right_ftorso", "right_btorso", "left_ftorso", "left_btorso"} == set(spec.pattern.panels)
+
+
 def test_bigger_bodies_get_bigger_patterns():
     small, large = sorted(BODIES, key=lambda b: b["waist"])[0], sorted(BODIES, key=lambda b: b["waist"])[-1]
     design = _design(wb="FittedWB", bottom="Skirt2")
