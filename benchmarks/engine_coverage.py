@@ -25,16 +25,18 @@ from model_export.data import read_design_values  # noqa: E402
 from model_export.engine.sample import DEFAULT_SPACE, design_kind, sample_garments  # noqa: E402
 
 
-def coverage(folder: Path, only_kinds: set[str] | None = None) -> dict:
+def coverage(folder: Path) -> dict:
     kinds, panels, edge_types, labels, stitches, right_wrong, garments = Counter(), [], Counter(), Counter(), [], 0, 0
     for sample in sorted(p for p in folder.iterdir() if p.is_dir()):
         kind = design_kind(read_design_values(sample / f"{sample.name}_design_params.yaml"))
-        bottom = kind.split(" + ")[-1]
-        if only_kinds is not None and not (set(kind.split(" + ")) <= only_kinds):
-            continue
         spec = json.loads((sample / f"{sample.name}_specification.json").read_text())["pattern"]
         garments += 1
-        kinds[bottom] += 1
+        parts = kind.split(" + ")
+        uppers = [p for p in parts if p.endswith("Shirt")]
+        bands = [p for p in parts if p.endswith("WB")]
+        lowers = [p for p in parts if p not in uppers and p not in bands]
+        for found, none in ((uppers, "no upper"), (bands, "no waistband"), (lowers, "no lower")):
+            kinds[found[0] if found else none] += 1
         panels.append(len(spec["panels"]))
         for panel in spec["panels"].values():
             for edge in panel["edges"]:
@@ -73,14 +75,12 @@ def main() -> None:
               f"({report.written / report.seconds:.1f} counting only pattern building; {wall:.0f} s wall); "
               f"100k garments: {100_000 / (report.written / cpu) / 3600:.2f} h on one core")
         sampled = coverage(Path(tmp))
-    built = {"PencilSkirt", "Skirt2", "SkirtCircle", "AsymmSkirtCircle", "GodetSkirt", "SkirtLevels", "SkirtManyPanels",
-             "Pants", "StraightWB", "FittedWB"}
-    real = coverage(Path(args.real), only_kinds=built)
+    real = coverage(Path(args.real))
     print(f"\nsampled: {sampled['garments']} garments, panels {sampled['panels'][0]:.1f} (min {sampled['panels'][1]}, "
           f"max {sampled['panels'][2]}), stitches {sampled['stitches_per_garment']:.1f}, right_wrong stitches {sampled['right_wrong']}")
-    print(f"real (the {real['garments']} samples of the same types): panels {real['panels'][0]:.1f} (min {real['panels'][1]}, "
+    print(f"real ({real['garments']} GarmentCodeData samples): panels {real['panels'][0]:.1f} (min {real['panels'][1]}, "
           f"max {real['panels'][2]}), stitches {real['stitches_per_garment']:.1f}, right_wrong stitches {real['right_wrong']}")
-    table("lower garment", sampled, real, "kinds")
+    table("upper / waistband / lower (share of garments)", sampled, real, "kinds")
     table("edge type", sampled, real, "edge_types")
     print("\n| label (per garment) | sampled | real |\n|---|---|---|")
     for k in sorted(set(sampled["labels_per_garment"]) | set(real["labels_per_garment"])):
