@@ -92,12 +92,15 @@ def generated_grid(out: str | Path, prompts: list[str], seed: int = 0, steps: in
     plt.close(fig)
 
 
-ENGINE_DESIGNS = ["rand_0CPIL3JGXE", "rand_0BC49T2K2O", "rand_1TDTWJLQZ9", "rand_0ST16BRT1M", "rand_04IMMO8WDD",
-                  "rand_0FEH12CSYX"]  # pencil, pants + fitted band, circle, tiered, godet, two-panel + band
+ENGINE_DESIGNS = ["rand_05PQL1BU0S", "rand_080HTM498A", "rand_3M2ONX1D40", "rand_0CPIL3JGXE", "rand_0BC49T2K2O",
+                  "rand_0ST16BRT1M", "rand_04IMMO8WDD"]
+# fitted top with sleeves and a turtle neck, hooded top over a skirt, sleeveless shirt, pencil skirt,
+# pants with a fitted band, tiered skirt, godet skirt
 
 
 def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 1.6) -> None:
-    """Real designs (rows) made by the engine on four sampled bodies (columns: short, tall, slim, broad), drawn
+    """Real designs (rows) made by the engine on four sampled bodies (columns: the 3rd/97th percentiles of height
+    and of hips over height: short, tall, slim, broad), drawn
     from the front at one scale over a body proxy (a rectangle from the floor to the body's height)."""
     from PIL import Image, ImageDraw
 
@@ -109,14 +112,18 @@ def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 
     from service.conditions.sketch import projected_views
     from service.pattern.spec import parse_specification
 
-    pool = sample_bodies(3000, seed=11)
+    pool = sample_bodies(1000, seed=11)
+
+    def at(share: float, key) -> dict:  # the body at that share of the pool, ordered by `key`
+        return sorted(pool, key=key)[int(share * (len(pool) - 1))]
+
     bodies = {
-        "short": min(pool, key=lambda b: b["height"]),
-        "tall": max(pool, key=lambda b: b["height"]),
-        "slim": min(pool, key=lambda b: b["hips"] / b["height"]),
-        "broad": max(pool, key=lambda b: b["hips"] / b["height"]),
+        "short": at(0.03, lambda b: b["height"]),
+        "tall": at(0.97, lambda b: b["height"]),
+        "slim": at(0.03, lambda b: b["hips"] / b["height"]),
+        "broad": at(0.97, lambda b: b["hips"] / b["height"]),
     }
-    cell_w, cell_h, label_h = int(120 * scale_px_per_cm), int(205 * scale_px_per_cm), 34
+    cell_w, cell_h, label_h = int(150 * scale_px_per_cm), int(215 * scale_px_per_cm), 34
     sheet = Image.new("RGB", (cell_w * len(bodies), (cell_h + label_h) * len(ENGINE_DESIGNS)), "white")
     draw = ImageDraw.Draw(sheet)
     for row, sample_id in enumerate(ENGINE_DESIGNS):
