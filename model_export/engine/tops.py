@@ -28,6 +28,13 @@ FRONT_TORSO_Z, BACK_TORSO_Z = 30.0, -25.0
 # ------------------------------------------------------------------------------------------------------
 
 
+def side_slope(panel: PanelDraft) -> float:
+    """dx/dy of the top piece of a bodice panel's side seam, taken upward."""
+    side = panel.interfaces["outside"].edges()[-1]
+    dx, dy = side.end - side.start
+    return float(dx / dy)  # the same for either direction of the edge
+
+
 class TorsoHalf(PanelDraft):
     """Half of a straight top's front or back: a quadrilateral from the centre line out to the side seam,
     the shoulder sloping down by the body's shoulder inclination."""
@@ -59,11 +66,7 @@ class TorsoHalf(PanelDraft):
 
     def width_at(self, level: float) -> float:
         """The panel's width `level` cm below its top (its side seam's slope times the level)."""
-        side = self.interfaces["outside"].edges()[-1]
-        dx, dy = side.end - side.start
-        if dy < 0:
-            dx, dy = -dx, -dy
-        return level * dx / dy + self.width
+        return side_slope(self) * level + self.width
 
 
 class FittedFrontHalf(PanelDraft):
@@ -108,11 +111,7 @@ class FittedFrontHalf(PanelDraft):
         self.translate_by([0, body["height"] - body["head_l"] - max_len - shoulder_drop, 0])
 
     def width_at(self, level: float) -> float:
-        side = self.interfaces["outside"].edges()[-1]
-        dx, dy = side.end - side.start
-        if dy < 0:
-            dx, dy = -dx, -dy
-        return level * dx / dy + self.shoulder_w / 2
+        return side_slope(self) * level + self.shoulder_w / 2
 
 
 class FittedBackHalf(PanelDraft):
