@@ -19,7 +19,8 @@ from . import curves, geometry
 from . import representation as rep
 from .placement import quaternion_to_matrix
 from .spec import Specification
-from .validation import MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections, validate_specification
+from .panel_slots import slot_of
+from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections, validate_specification
 
 MAX_STITCH_TAG_DISTANCE_CM = 6.0  # two stitched edges further apart than this are not one stitch
 
@@ -44,9 +45,10 @@ def binarize(edge_features: np.ndarray) -> np.ndarray:
     return out
 
 
-def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = None) -> np.ndarray:
+def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = None, untangle: bool = True) -> np.ndarray:
     """(R, 29) raw features with -1/+1 flags -> the same pattern with closed loops, one placement per panel,
-    feasible arcs, outlines that do not fold over themselves and mutually paired stitches."""
+    feasible arcs, outlines that do not fold over themselves (unless `untangle` is False) and mutually paired
+    stitches."""
     repairs = repairs if repairs is not None else []
     max_edges = edge_features.shape[0] // rep.NUM_SLOTS
     f = np.array(edge_features, dtype=np.float64, copy=True).reshape(rep.NUM_SLOTS, max_edges, rep.NUM_FEATURES)
@@ -78,7 +80,8 @@ def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = 
         if too_short.any():
             rows[too_short, rep.CIRCLE_RADIUS] = half_chord[too_short] * (1 + 1e-6)
             repairs.append(f"slot {slot}: lengthened {int(too_short.sum())} arc radii to half their chord")
-        f[slot, :count] = untangle_outline(rows, repairs, f"slot {slot}")
+        if untangle:
+            f[slot, :count] = untangle_outline(rows, repairs, f"slot {slot}")
     f = f.reshape(-1, rep.NUM_FEATURES)
     _pair_stitches(f, repairs)
     return f
@@ -351,13 +354,26 @@ def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
 
 
 def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
-    """Raw (R, 29) features of a model (flags as logits or signs) -> repaired, decoded and validated pattern."""
+    """Raw (R, 29) features of a model (flags as logits or signs) -> repaired, decoded and validated pattern.
+
+    Outlines are traced once in the common case: the pattern is validated first, and only the panels that
+    validation finds folded over are untangled (the same outlines `untangle_outline` would check), then the
+    pattern is decoded and validated again."""
     repairs: list[str] = []
-    repaired = repair_edge_features(binarize(edge_features), repairs)
+    repaired = repair_edge_features(binarize(edge_features), repairs, untangle=False)
     if not (repaired[:, rep.EDGE_MASK] > 0).any():
         return DecodedPattern(None, [Problem("pattern", "the decoder produced no panel")], repairs)
     try:
         spec = rep.decode_pattern(repaired)
     except ValueError as error:  # a panel where its bottom family has no slot
         return DecodedPattern(None, [Problem("pattern.panels", str(error))], repairs)
+    problems = validate_specification(spec)
+    folded = sorted({slot_of(p.where.removeprefix("pattern.panels.")) for p in problems if p.what.startswith(FOLDED_OUTLINE)})
+    if not folded:
+        return DecodedPattern(spec, problems, repairs)
+    f = repaired.reshape(rep.NUM_SLOTS, -1, rep.NUM_FEATURES)
+    for slot in folded:
+        count = int((f[slot, :, rep.EDGE_MASK] > 0).sum())
+        f[slot, :count] = untangle_outline(f[slot, :count], repairs, f"slot {slot}")
+    spec = rep.decode_pattern(f.reshape(-1, rep.NUM_FEATURES))
     return DecodedPattern(spec, validate_specification(spec), repairs)

@@ -21,6 +21,7 @@ MIN_AREA_CM2 = 0.5
 # GarmentCode itself emits a few outlines whose darts poke a few mm past a curve (0.13 cm^2 at most in the
 # shared data); a fold that small sews and simulates, so a crossing is a problem only past this much overlap.
 MAX_FOLD_AREA_CM2 = 0.5
+FOLDED_OUTLINE = "the outline intersects itself"  # the start of the problem a folded outline is reported as
 
 
 @dataclass(frozen=True)
@@ -155,7 +156,7 @@ def validate_panel(name: str, panel: Panel) -> list[Problem]:
     if crossings:
         folded = fold_area(points)
         if folded > MAX_FOLD_AREA_CM2:
-            problems.append(Problem(where, f"the outline intersects itself ({len(crossings)} crossing segment pairs, {folded:.3g} cm^2 folded over)"))
+            problems.append(Problem(where, f"{FOLDED_OUTLINE} ({len(crossings)} crossing segment pairs, {folded:.3g} cm^2 folded over)"))
     return problems
 
 
