@@ -33,8 +33,8 @@ EXAMPLES_PER_OPERATION = 30  # bounded: the whole run stays well under a minute 
 STAND_IN = StandInGenerator()
 
 
-def models_with_a_stand_in_generator(request: Request):
-    return dataclasses.replace(get_models(request), generator=STAND_IN)
+async def models_with_a_stand_in_generator(request: Request):
+    return dataclasses.replace(await get_models(request), generator=STAND_IN)
 
 
 app = create_app()

@@ -17,25 +17,29 @@ from .registry import LoadedModels
 from .settings import Settings
 
 
-def get_settings(request: Request) -> Settings:
+# The dependencies are `async` although they never wait: FastAPI runs a plain `def` dependency in its thread
+# pool, and a request of /encode had a dozen such hops (about 10 ms of its p50, benchmarks/service_bench.py).
+
+
+async def get_settings(request: Request) -> Settings:
     return request.app.state.settings
 
 
-def get_models(request: Request) -> LoadedModels:
+async def get_models(request: Request) -> LoadedModels:
     models = getattr(request.app.state, "models", None)
     if models is None:
         raise ModelNotLoaded("models are not loaded: the application's startup (lifespan) has not run")
     return models
 
 
-def get_admission(request: Request) -> Admission:
+async def get_admission(request: Request) -> Admission:
     admission = getattr(request.app.state, "admission", None)
     if admission is None:
         raise ModelNotLoaded("the service is not started: the application's startup (lifespan) has not run")
     return admission
 
 
-def get_autoencoder(models: Annotated[LoadedModels, Depends(get_models)]) -> PatternAutoEncoderRuntime:
+async def get_autoencoder(models: Annotated[LoadedModels, Depends(get_models)]) -> PatternAutoEncoderRuntime:
     if models.autoencoder is None:
         raise ModelNotLoaded(f"auto-encoder model not loaded: {models.unavailable.get('pattern-autoencoder', 'unknown reason')}")
     return models.autoencoder
@@ -50,7 +54,7 @@ _api_key_header = APIKeyHeader(name="X-API-Key", auto_error=False,
                                description="needed only when the service is started with API_KEY set")
 
 
-def require_api_key(settings: Annotated[Settings, Depends(get_settings)],
+async def require_api_key(settings: Annotated[Settings, Depends(get_settings)],
                     key: Annotated[str | None, Security(_api_key_header)] = None) -> None:
     if settings.api_key is None:
         return

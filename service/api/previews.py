@@ -28,7 +28,7 @@ class PreviewOptions:
     view: View
 
 
-def preview_options(
+async def preview_options(
     format: Annotated[Format, Query(description="json: the specification; svg or png: a picture of the pattern")] = "json",
     view: Annotated[View, Query(description="picture only: panels laid out flat, or placed on the body from the front or back")] = "flat",
 ) -> PreviewOptions:
