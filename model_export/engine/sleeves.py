@@ -20,7 +20,7 @@ from service.pattern.placement import euler_to_matrix
 
 from .bands import CUFFS
 from .component import Component
-from .edges import Edge, _bezier_crop, line, polyline
+from .edges import Edge, _bezier_crop, line, polyline, with_end, with_start
 from .interfaces import Interface
 from .panel import PanelDraft
 from .shapes import bezier
@@ -46,22 +46,13 @@ def rotate_edges(edges: list[Edge], angle: float, about=None) -> list[Edge]:
             for e in edges]
 
 
-def _relative_move(edge: Edge, start, end) -> Edge:
-    """The edge with new ends, its curvature kept relative to the chord (GarmentCode's curves follow vertices)."""
-    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
-    if edge.straight:
-        return replace(edge, start=start, end=end)
-    relative = curves.absolute_to_relative(edge.start, edge.end, edge.controls)
-    return replace(edge, start=start, end=end, controls=curves.relative_to_absolute(start, end, relative))
-
-
 def extend_edges(edges: list[Edge], factor: float) -> list[Edge]:
     """Stretch a chain of edges by `factor` along the line from its first start to its last end (the first start
     stays); vertices keep their distance from that line, curves follow their ends."""
     origin = edges[0].start
     axis = (edges[-1].end - origin) / np.linalg.norm(edges[-1].end - origin)
     stretch = lambda p: p + (factor - 1) * ((p - origin) @ axis) * axis  # noqa: E731
-    return [_relative_move(e, stretch(e.start), stretch(e.end)) for e in edges]
+    return [with_start(with_end(e, stretch(e.end)), stretch(e.start)) for e in edges]
 
 
 _BASIS_LENGTH = curves.bernstein(3, np.linspace(0.0, 1.0, LENGTH_SAMPLES))  # (L, 4): points along the cubic

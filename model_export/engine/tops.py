@@ -52,7 +52,6 @@ class TorsoHalf(PanelDraft):
         bottom, side, shoulder, inside = polyline([0, 0], [-bottom_width, 0], [-self.width, length],
                                                   [0, length + shoulder_drop], [0, 0])
         super().__init__(name, [bottom, side, shoulder, inside], label="body")
-        self.shoulder_w = body["shoulder_w"]
         waist_share = (body["waist"] - body["waist_back_width"]) / 2 if front else body["waist_back_width"] / 2
         self.interfaces = {
             "outside": self.interface([side]),
