@@ -25,6 +25,8 @@ from ..data import load_yaml, read_design_values
 from .component import ImpossibleDesign, UnsupportedDesign
 from .garment import build_pattern
 
+# libyaml's dumper where PyYAML has it: the design file of ~900 lines is most of a sample's writing time.
+YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 DEFAULT_SPACE = Path(__file__).resolve().parents[3] / "shared" / "data" / "garmentcode" / "design_params" / "default.yaml"
 
 
@@ -100,8 +102,9 @@ def write_sample(out_dir: Path, sample_id: str, spec: dict, design: dict, body: 
     folder = Path(out_dir) / sample_id
     folder.mkdir(parents=True, exist_ok=True)
     (folder / f"{sample_id}_specification.json").write_text(json.dumps(spec, indent=1))
-    (folder / f"{sample_id}_design_params.yaml").write_text(yaml.safe_dump(design, sort_keys=False))
-    (folder / f"{sample_id}_body_measurements.yaml").write_text(yaml.safe_dump({"body": complete(body)}, sort_keys=False))
+    (folder / f"{sample_id}_design_params.yaml").write_text(yaml.dump(design, Dumper=YAML_DUMPER, sort_keys=False))
+    (folder / f"{sample_id}_body_measurements.yaml").write_text(
+        yaml.dump({"body": complete(body)}, Dumper=YAML_DUMPER, sort_keys=False))
 
 
 def sample_garments(n: int, seed: int, out_dir: Path, space_path: Path = DEFAULT_SPACE, bodies_per_design: int = 1,
