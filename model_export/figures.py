@@ -106,8 +106,8 @@ def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 
 
     from model_export.data import read_design_values
     from model_export.engine.component import ImpossibleDesign
-    from model_export.engine.garment import build_pattern
-    from model_export.engine.sample import complete, design_kind
+    from model_export.engine.garment import build_pattern, complete_body
+    from model_export.engine.sample import design_kind
     from service.conditions.body import sample_bodies
     from service.conditions.sketch import projected_views
     from service.pattern.spec import parse_specification
@@ -130,7 +130,7 @@ def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 
         design = read_design_values(Path(data_dir) / sample_id / f"{sample_id}_design_params.yaml")
         for col, (kind, body) in enumerate(bodies.items()):
             x0, y0 = col * cell_w, row * (cell_h + label_h)
-            full = complete(body)
+            full = complete_body(body)
             to_px = lambda p: (x0 + cell_w / 2 + p[0] * scale_px_per_cm, y0 + label_h + cell_h - p[1] * scale_px_per_cm)  # noqa: E731
             draw.rectangle([to_px((-full["hips"] / (2 * np.pi), full["height"])), to_px((full["hips"] / (2 * np.pi), 0))],
                            outline=(210, 210, 210))

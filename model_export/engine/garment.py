@@ -87,11 +87,11 @@ def _attach(parts: list[Component], part: Component, seams: list[Seam]) -> None:
     parts.append(part)
 
 
-def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str = "garment") -> dict:
+def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any]) -> dict:
     """The specification JSON of the garment; raises UnsupportedDesign / ImpossibleDesign instead of a bad pattern."""
-    values = design_values(design)
+    values, full = design_values(design), complete_body(body)
     try:
-        components, joins = garment_components(values, complete_body(body))
+        components, joins = garment_components(values, full)
     except MatchError as error:
         raise ImpossibleDesign(str(error)) from None
     panels, stitches = {}, []
@@ -119,7 +119,6 @@ def build_pattern(design: Mapping[str, Any], body: Mapping[str, Any], name: str 
     # GarmentCode's rule for a garment longer than the body: the lengths of its parts may not add up to more
     # than the floor-to-chin height. Hems may still reach the floor, as some in GarmentCodeData do.
     extent = sum(c.vertical_length() for c in components)
-    full = complete_body(body)
     if extent > full["height"] - full["head_l"] + LENGTH_TOLERANCE_CM:
         raise ImpossibleDesign(f"too long: {extent:.0f} cm, more than the body's {full['height'] - full['head_l']:.0f} cm below the chin")
     return spec

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from service.pattern import curves
+from service.pattern.geometry import polygon_area
 
 from .edges import Edge, split_by_length, with_end, with_start
 from .interfaces import Interface
@@ -48,9 +49,7 @@ class PanelDraft:
         return np.array([e.start for e in self.edges])  # (N, 2)
 
     def signed_area(self) -> float:
-        outline = np.concatenate([e.points(NORMAL_SAMPLES)[:-1] for e in self.edges])
-        x, y = outline[:, 0], outline[:, 1]
-        return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+        return polygon_area(np.concatenate([e.points(NORMAL_SAMPLES)[:-1] for e in self.edges]))
 
     def normal(self) -> np.ndarray:
         """World normal of the fabric's face: +z of the panel frame for a counterclockwise loop."""

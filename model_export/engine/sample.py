@@ -19,11 +19,11 @@ from typing import Any, Iterator
 import numpy as np
 import yaml
 
-from service.conditions.body import derived_values, sample_bodies
+from service.conditions.body import sample_bodies
 
 from ..data import load_yaml, read_design_values
 from .component import ImpossibleDesign, UnsupportedDesign
-from .garment import build_pattern
+from .garment import build_pattern, complete_body
 
 # libyaml's dumper where PyYAML has it: the design file of ~900 lines is most of a sample's writing time.
 YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -63,10 +63,6 @@ def body_stream(seed: int, batch: int = 1024) -> Iterator[dict]:
         yield from sample_bodies(batch, seed * 1_000_003 + chunk)
 
 
-def complete(body: dict) -> dict:
-    return {**derived_values(body), **body}
-
-
 @dataclass
 class SampleReport:
     written: int = 0
@@ -104,7 +100,7 @@ def write_sample(out_dir: Path, sample_id: str, spec: dict, design: dict, body: 
     (folder / f"{sample_id}_specification.json").write_text(json.dumps(spec, indent=1))
     (folder / f"{sample_id}_design_params.yaml").write_text(yaml.dump(design, Dumper=YAML_DUMPER, sort_keys=False))
     (folder / f"{sample_id}_body_measurements.yaml").write_text(
-        yaml.dump({"body": complete(body)}, Dumper=YAML_DUMPER, sort_keys=False))
+        yaml.dump({"body": complete_body(body)}, Dumper=YAML_DUMPER, sort_keys=False))
 
 
 def sample_garments(n: int, seed: int, out_dir: Path, space_path: Path = DEFAULT_SPACE, bodies_per_design: int = 1,

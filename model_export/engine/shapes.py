@@ -8,7 +8,7 @@ import numpy as np
 from service.pattern import curves
 
 from .component import UnsupportedDesign
-from .edges import Edge, arc_through, line, polyline, split_by_length
+from .edges import Edge, arc_from_radius, arc_through, line, polyline, split_by_length
 
 
 def bezier(start, end, relative) -> Edge:
@@ -19,13 +19,9 @@ def bezier(start, end, relative) -> Edge:
 
 def _arc_by_angle(start, end, angle: float, right: bool) -> Edge:
     """The arc from start to end spanning `angle` radians (> pi: the long way round)."""
-    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
-    large = angle > np.pi
-    a = 2 * np.pi - angle if large else angle
-    radius, to_center = 1 / np.sin(a / 2) / 2, 1 / np.tan(a / 2) / 2  # relative to the chord
-    sagitta = (radius + to_center) if large else (radius - to_center)
-    middle = (start + end) / 2 + (-sagitta if right else sagitta) * curves.left_normal(end - start)
-    return arc_through(start, end, middle)
+    chord = float(np.hypot(*(np.asarray(end, dtype=np.float64) - np.asarray(start, dtype=np.float64))))
+    short = 2 * np.pi - angle if angle > np.pi else angle  # the angle of the shorter arc on the same circle
+    return arc_from_radius(start, end, chord / (2 * np.sin(short / 2)), large_arc=angle > np.pi, right=right)
 
 
 def neckline(kind: str, depth: float, width: float, angle: float, flip: bool, x: float, y: float) -> list[Edge]:
