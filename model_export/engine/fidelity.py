@@ -80,6 +80,5 @@ def totals(kinds: dict[str, KindFidelity]) -> dict:
         all_.unsupported += k.unsupported
         all_.rejected += k.rejected
         all_.same_topology += k.same_topology
-        for name in ("patterns", "panels", "edge_count_right", "panel_l2_sum", "stitches", "stitches_right"):
-            setattr(all_.scores, name, getattr(all_.scores, name) + getattr(k.scores, name))
+        all_.scores.merge(k.scores)
     return all_.row()

@@ -12,7 +12,7 @@ Panels are matched by name (canonical slots make names comparable):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -79,6 +79,11 @@ class ReconstructionScores:
                 self.edge_count_right += 1
                 self.panel_l2_sum += float(np.linalg.norm(_shape(ref) - _shape(candidate), axis=1).mean())
         self.stitches_right += len(_stitch_pairs(reference) & _stitch_pairs(decoded))
+
+    def merge(self, other: "ReconstructionScores") -> None:
+        """Add another set of running sums to this one (scores over several subsets -> scores over all)."""
+        for f in fields(self):
+            setattr(self, f.name, getattr(self, f.name) + getattr(other, f.name))
 
     def summary(self) -> dict[str, float]:
         return {
