@@ -37,28 +37,34 @@ def absolute_to_relative(start: np.ndarray, end: np.ndarray, points: np.ndarray)
     return np.stack([offset @ edge, offset @ left_normal(edge)], axis=-1) / length_sq
 
 
-def circle_center(start: np.ndarray, end: np.ndarray, radius: float, large_arc: bool, right: bool) -> np.ndarray:
-    """The centre of the arc of `radius` from start to end; the radius is clamped to half the chord if shorter."""
-    chord = end - start
-    length = float(np.hypot(chord[0], chord[1]))
-    bulge_dir = (-left_normal(chord) if right else left_normal(chord)) / length
+def circle_center(start: np.ndarray, end: np.ndarray, radius, large_arc, right) -> np.ndarray:
+    """The centre (..., 2) of the arc of `radius` from start to end; the radius is clamped to half the chord if shorter.
+
+    Broadcasts: start, end (..., 2); radius, large_arc, right (...) or scalars.
+    """
+    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
+    radius = np.asarray(radius, dtype=np.float64)[..., None]  # (..., 1)
+    large_arc, right = np.asarray(large_arc, dtype=bool)[..., None], np.asarray(right, dtype=bool)[..., None]
+    chord = end - start  # (..., 2)
+    length = np.hypot(chord[..., :1], chord[..., 1:])  # (..., 1)
+    bulge_dir = np.where(right, -1.0, 1.0) * left_normal(chord) / length  # (..., 2)
     half = length / 2.0
-    height = float(np.sqrt(max(radius * radius - half * half, 0.0)))
-    middle = (start + end) / 2.0
+    height = np.sqrt(np.maximum(radius * radius - half * half, 0.0))  # (..., 1)
     # A small arc has its centre on the side away from the bulge, a large arc on the bulge side.
-    return middle + bulge_dir * (height if large_arc else -height)
+    return (start + end) / 2.0 + bulge_dir * np.where(large_arc, height, -height)
 
 
-def circle_arc_angles(start: np.ndarray, end: np.ndarray, radius: float, large_arc: bool, right: bool):
-    """(centre, start angle, signed sweep) in radians; the sweep is negative when the arc runs clockwise."""
-    center = circle_center(start, end, radius, large_arc, right)
-    a0 = np.arctan2(start[1] - center[1], start[0] - center[0])
-    a1 = np.arctan2(end[1] - center[1], end[0] - center[0])
+def circle_arc_angles(start: np.ndarray, end: np.ndarray, radius, large_arc, right):
+    """(centre (..., 2), start angle (...), signed sweep (...)) in radians; the sweep is negative when the arc
+    runs clockwise. Broadcasts as `circle_center`; scalar inputs give scalar angles."""
+    center = circle_center(start, end, radius, large_arc, right)  # (..., 2)
+    start, end = np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64)
+    a0 = np.arctan2(start[..., 1] - center[..., 1], start[..., 0] - center[..., 0])  # (...)
+    a1 = np.arctan2(end[..., 1] - center[..., 1], end[..., 0] - center[..., 0])
     sweep = (a1 - a0) % (2 * np.pi)  # counterclockwise sweep in [0, 2pi)
     # Walking counterclockwise around the centre keeps the centre on the left: the arc then bulges right.
-    if not right:
-        sweep = sweep - 2 * np.pi
-    return center, a0, sweep
+    sweep = np.where(np.asarray(right, dtype=bool), sweep, sweep - 2 * np.pi)
+    return center, a0[()], sweep[()]
 
 
 def circle_from_points(start: np.ndarray, end: np.ndarray, through: np.ndarray):
@@ -110,13 +116,14 @@ def sample_edges(starts: np.ndarray, ends: np.ndarray, curve_types, params, n: i
     chords = np.stack([starts, ends], axis=1)  # (E, 2, 2): a straight edge's points
     points: list[np.ndarray] = list(chords)
     by_degree: dict[int, list[int]] = {}
+    circles: list[int] = []
     for k, curve_type in enumerate(curve_types):
         if curve_type == STRAIGHT:
             continue
         elif curve_type in (QUADRATIC, CUBIC):
             by_degree.setdefault(2 if curve_type == QUADRATIC else 3, []).append(k)
         elif curve_type == CIRCLE:
-            points[k] = _circle_points(starts[k], ends[k], params[k], n)
+            circles.append(k)
         else:
             raise ValueError(f"unknown curvature type {curve_type!r}")
     for degree, rows in by_degree.items():
@@ -127,16 +134,21 @@ def sample_edges(starts: np.ndarray, ends: np.ndarray, curve_types, params, n: i
         curve = np.einsum("mk,qkd->qmd", _even_bernstein(degree, n), polygon)  # (q, n+1, 2)
         for k, row_points in zip(rows, curve):
             points[k] = row_points
+    if circles:
+        arcs = _circle_points(starts[circles], ends[circles], [params[k] for k in circles], n)  # (c, n+1, 2)
+        for k, row_points in zip(circles, arcs):
+            points[k] = row_points
     return points
 
 
-def _circle_points(start: np.ndarray, end: np.ndarray, params, n: int) -> np.ndarray:
-    radius, large_arc, right = float(params[0]), bool(params[1]), bool(params[2])
-    center, a0, sweep = circle_arc_angles(start, end, radius, large_arc, right)
-    r = float(np.hypot(*(start - center)))
-    angles = a0 + sweep * np.linspace(0.0, 1.0, n + 1)
-    points = center + r * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    points[0], points[-1] = start, end  # the clamped radius must not move the endpoints
+def _circle_points(starts: np.ndarray, ends: np.ndarray, params, n: int) -> np.ndarray:
+    """Points (c, n + 1, 2) along c arcs from starts (c, 2) to ends (c, 2); params: c [radius, large_arc, right]."""
+    flat = np.asarray([[float(p[0]), float(p[1]), float(p[2])] for p in params]).reshape(-1, 3)  # (c, 3)
+    center, a0, sweep = circle_arc_angles(starts, ends, flat[:, 0], flat[:, 1] != 0, flat[:, 2] != 0)  # (c, 2), (c,), (c,)
+    r = np.hypot(*(starts - center).T)[:, None, None]  # (c, 1, 1)
+    angles = a0[:, None] + sweep[:, None] * np.linspace(0.0, 1.0, n + 1)  # (c, n+1)
+    points = center[:, None] + r * np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (c, n+1, 2)
+    points[:, 0], points[:, -1] = starts, ends  # the clamped radius must not move the endpoints
     return points
 
 

@@ -12,19 +12,35 @@ CURVE_SAMPLES = 12  # points per curved edge for outlines
 
 def edge_polylines(panel: Panel, samples: int = CURVE_SAMPLES) -> list[np.ndarray]:
     """Each edge of the panel as points from its start to its end inclusive: (2, 2) straight, (samples + 1, 2) curved."""
-    if not panel.edges:
-        return []
-    vertices = np.asarray(panel.vertices, dtype=np.float64)
-    endpoints = np.asarray([edge.endpoints for edge in panel.edges])  # (E, 2) vertex indices
-    kinds = [edge.curvature.type if edge.curvature else curves.STRAIGHT for edge in panel.edges]
-    params = [edge.curvature.params if edge.curvature else None for edge in panel.edges]
-    return curves.sample_edges(vertices[endpoints[:, 0]], vertices[endpoints[:, 1]], kinds, params, samples)
+    return panels_edge_polylines([panel], samples)[0]
+
+
+def panels_edge_polylines(panels: list[Panel], samples: int = CURVE_SAMPLES) -> list[list[np.ndarray]]:
+    """`edge_polylines` of several panels, sampled in one pass (one Bernstein product per degree for all of them)."""
+    starts, ends, kinds, params, counts = [], [], [], [], []
+    for panel in panels:
+        vertices = np.asarray(panel.vertices, dtype=np.float64).reshape(-1, 2)
+        endpoints = np.asarray([edge.endpoints for edge in panel.edges], dtype=np.int64).reshape(-1, 2)  # (E, 2)
+        starts.append(vertices[endpoints[:, 0]])
+        ends.append(vertices[endpoints[:, 1]])
+        kinds += [edge.curvature.type if edge.curvature else curves.STRAIGHT for edge in panel.edges]
+        params += [edge.curvature.params if edge.curvature else None for edge in panel.edges]
+        counts.append(len(panel.edges))
+    if not kinds:
+        return [[] for _ in panels]
+    lines = curves.sample_edges(np.concatenate(starts), np.concatenate(ends), kinds, params, samples)
+    bounds = np.concatenate([[0], np.cumsum(counts)])
+    return [lines[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
 
 
 def outline(panel: Panel, samples: int = CURVE_SAMPLES) -> np.ndarray:
     """The panel's closed outline (M, 2), curves sampled, without repeating the first point."""
-    pieces = [points[:-1] for points in edge_polylines(panel, samples)]
-    return np.concatenate(pieces) if pieces else np.zeros((0, 2))
+    return outline_of_polylines(edge_polylines(panel, samples))
+
+
+def outline_of_polylines(polylines: list[np.ndarray]) -> np.ndarray:
+    """Edge polylines (each from its start to its end) -> the closed outline (M, 2) without repeated points."""
+    return np.concatenate([points[:-1] for points in polylines]) if polylines else np.zeros((0, 2))
 
 
 def polygon_area(points: np.ndarray) -> float:

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .geometry import outline, polygon_area
+from .geometry import outline_of_polylines, panels_edge_polylines, polygon_area
 from .spec import Panel, Specification, SpecificationError, parse_specification
 
 MIN_EDGE_LENGTH_CM = 1e-4
@@ -52,11 +52,22 @@ def _segment_pairs(m: int) -> tuple[np.ndarray, np.ndarray]:
 
 def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
     """Pairs of non-adjacent segments of the closed polygon (M, 2) that cross; segment i runs from point i to i + 1."""
-    a = points
-    b = np.roll(points, -1, axis=0)
-    i, j = _segment_pairs(len(points))
+    return self_intersections_of([points])[0]
+
+
+def self_intersections_of(outlines: list[np.ndarray]) -> list[list[tuple[int, int]]]:
+    """`self_intersections` of several closed polygons (M_k, 2) at once: one vectorized pass over all their pairs."""
+    if not outlines:
+        return []
+    sizes = [len(points) for points in outlines]
+    offsets = np.concatenate([[0], np.cumsum(sizes)])  # (K + 1,) first point of each outline
+    a = np.concatenate(outlines)  # (sum M, 2) segment starts
+    b = np.concatenate([np.roll(points, -1, axis=0) for points in outlines])  # (sum M, 2) segment ends
+    pairs = [_segment_pairs(m) for m in sizes]
+    i = np.concatenate([pi + off for (pi, _), off in zip(pairs, offsets)])  # (P,) global segment indices
+    j = np.concatenate([pj + off for (_, pj), off in zip(pairs, offsets)])
     # Bounding boxes first: most pairs are far apart.
-    lo, hi = np.minimum(a, b), np.maximum(a, b)  # (M, 2)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)  # (sum M, 2)
     near = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
     i, j = i[near], j[near]
 
@@ -66,7 +77,12 @@ def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
     d1, d2 = orient(a[i], b[i], a[j]), orient(a[i], b[i], b[j])
     d3, d4 = orient(a[j], b[j], a[i]), orient(a[j], b[j], b[i])
     cross = (d1 * d2 < 0) & (d3 * d4 < 0)
-    return list(zip(i[cross].tolist(), j[cross].tolist()))
+    i, j = i[cross], j[cross]
+    owner = np.searchsorted(offsets, i, side="right") - 1  # (C,) the outline of each crossing pair
+    found: list[list[tuple[int, int]]] = [[] for _ in outlines]
+    for k, si, sj in zip(owner.tolist(), i.tolist(), j.tolist()):
+        found[k].append((si - int(offsets[k]), sj - int(offsets[k])))
+    return found
 
 
 def fold_area(points: np.ndarray, max_cells: int = 250_000) -> float:
@@ -97,8 +113,8 @@ def fold_area(points: np.ndarray, max_cells: int = 250_000) -> float:
     return float(span[wrong].sum() * cell)
 
 
-def validate_panel(name: str, panel: Panel) -> list[Problem]:
-    """Problems of one panel."""
+def _panel_structure_problems(name: str, panel: Panel) -> list[Problem]:
+    """Problems of one panel short of its outline's shape: numbers, the loop, the edges and their curves."""
     where = f"pattern.panels.{name}"
     problems: list[Problem] = []
     if not (_finite(panel.translation) and _finite(panel.rotation)):
@@ -145,14 +161,16 @@ def validate_panel(name: str, panel: Panel) -> list[Problem]:
                 problems.append(Problem(f"{at}.curvature", f"circle radius must be positive, it is {radius}"))
             elif radius < chord / 2 * (1 - 1e-6) - 1e-6:
                 problems.append(Problem(f"{at}.curvature", f"circle radius {radius:.4g} cm is shorter than half the chord ({chord / 2:.4g} cm)"))
-    if problems:
-        return problems
+    return problems
 
-    points = outline(panel)
+
+def _outline_problems(name: str, points: np.ndarray, crossings: list[tuple[int, int]]) -> list[Problem]:
+    """Problems of a panel's closed outline (M, 2) with its crossing segment pairs: too small, or folded over."""
+    where = f"pattern.panels.{name}"
+    problems: list[Problem] = []
     area = polygon_area(points)
     if abs(area) < MIN_AREA_CM2:
         problems.append(Problem(where, f"degenerate panel: area {abs(area):.3g} cm^2"))
-    crossings = self_intersections(points)
     if crossings:
         folded = fold_area(points)
         if folded > MAX_FOLD_AREA_CM2:
@@ -166,8 +184,14 @@ def validate_specification(spec: Specification) -> list[Problem]:
     panels = spec.pattern.panels
     if not panels:
         problems.append(Problem("pattern.panels", "a pattern needs at least one panel"))
-    for name, panel in panels.items():
-        problems += validate_panel(name, panel)
+    by_panel = {name: _panel_structure_problems(name, panel) for name, panel in panels.items()}
+    # The outlines of the well-formed panels are sampled and tested for crossings together: one pass each.
+    shaped = [name for name, found in by_panel.items() if not found]
+    outlines = [outline_of_polylines(lines) for lines in panels_edge_polylines([panels[name] for name in shaped])]
+    for name, points, crossings in zip(shaped, outlines, self_intersections_of(outlines)):
+        by_panel[name] = _outline_problems(name, points, crossings)
+    for found in by_panel.values():
+        problems += found
     stitched: dict[tuple[str, int], int] = {}
     for number, stitch in enumerate(spec.pattern.stitches):
         sides = stitch[:2]

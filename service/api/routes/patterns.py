@@ -33,11 +33,13 @@ async def validate(specification: Annotated[dict[str, Any], SPECIFICATION_BODY],
 
 @router.post("/encode", response_model=EncodeResponse, responses=error_responses(401, 413, 422, 503, 504))
 async def encode(specification: Annotated[Specification, SPECIFICATION_BODY], autoencoder: Autoencoder,
-                 admission: AdmissionControl, deadline: Deadline) -> EncodeResponse:
+                 admission: AdmissionControl, deadline: Deadline) -> Response:
     """A valid pattern -> its latent codes under the auto-encoder (an invalid one: 422 with its problems)."""
     latent = await admission.run(deadline, encode_specification, autoencoder, specification)  # (T, d)
-    return EncodeResponse(latent=latent.tolist(), shape=latent.shape,
-                          model=ModelRef(name=autoencoder.name, version=autoencoder.version))
+    response = EncodeResponse(latent=latent.tolist(), shape=latent.shape,
+                              model=ModelRef(name=autoencoder.name, version=autoencoder.version))
+    # Serialized here, once: returned as a model, FastAPI would validate its 1,872 floats again first.
+    return Response(response.model_dump_json(), media_type="application/json")
 
 
 @router.post(
