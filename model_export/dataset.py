@@ -3,7 +3,8 @@
 For every sample of a GarmentCodeData-layout folder it writes, deterministically for a seed:
 
     tensors.npz     edge_features (N, 39*37, 29) float32     the pattern tensor (Foundation representation)
-    sketches.npz    sketches (N, 2, V, 128, 128) uint8       front/back drawings, V styles each (variant 0 clean)
+    sketches.npz    sketches (N, 2, V, 128, 128) uint8       front/back drawings of the draped garment, V styles
+                                                             each (variant 0 clean line art)
     body.npz        body (N, 26) float32, measurements (N, 26) float32   normalized and raw (cm, degrees)
     captions.jsonl  one line per sample: {"id", "captions": [...], "attributes": {...}}
     index.json      ids, validation flags, source, seed, counts, the ids hash and the build's timing
@@ -28,7 +29,7 @@ from model_export.data import Sample, find_samples, ids_hash, is_validation_id
 from service.conditions.attributes import design_attributes
 from service.conditions.body import MEASUREMENT_ORDER, complete_measurements, normalize_body
 from service.conditions.captions import caption_variants
-from service.conditions.sketch import SKETCH_SIZE, SKETCH_VIEWS, StrokeStyle, draw_outlines, preprocess_sketch, projected_views, random_style
+from service.conditions.sketch import SKETCH_SIZE, SKETCH_VIEWS, StrokeStyle, draped_views, draw_outlines, preprocess_sketch, random_style
 from service.pattern.representation import MAX_EDGES, RepresentationError, encode_pattern
 from service.pattern.spec import SpecificationError
 
@@ -62,14 +63,14 @@ def build_sample(sample: Sample, seed: int, variants: int = SKETCH_VARIANTS, cap
     attributes = design_attributes(sample_design(sample))
     texts = caption_variants(attributes, int(sample_rng(sample.sample_id, seed, "captions").integers(2**31)), captions)
     rng = sample_rng(sample.sample_id, seed, "sketches")
-    views = projected_views(spec)
+    body = sample_body(sample)
+    views = draped_views(spec, body)  # the garment as worn on the sample's own body
     sketches = np.zeros((len(SKETCH_VIEWS), variants, SKETCH_SIZE, SKETCH_SIZE), dtype=np.uint8)
     for v, view in enumerate(SKETCH_VIEWS):
         for k in range(variants):
             style = StrokeStyle(width_px=float(rng.uniform(1.5, 3.0))) if k == 0 else random_style(rng)
             image = draw_outlines(views[view], style, rng)
             sketches[v, k] = np.round(preprocess_sketch(image) * 255.0).astype(np.uint8)
-    body = sample_body(sample)
     return {
         "edge_features": edge_features,
         "sketches": sketches,

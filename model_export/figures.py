@@ -139,8 +139,8 @@ def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 
             except ImpossibleDesign as error:  # shown, as the engine reports it
                 draw.text((x0 + 4, y0 + label_h + cell_h / 2), "\n".join(textwrap.wrap(f"rejected: {error}", 30)), fill=(160, 0, 0))
                 continue
-            for outline in projected_views(spec)["front"]:
-                draw.polygon([to_px(p) for p in outline], fill=(235, 242, 255), outline=(20, 40, 120))
+            for panel in projected_views(spec)["front"]:
+                draw.polygon([to_px(p) for p in panel.outline], fill=(235, 242, 255), outline=(20, 40, 120))
             draw.text((x0 + 4, y0 + 4), f"{design_kind(design)}\n{kind}: {full['height']:.0f} cm tall, hips {full['hips']:.0f} cm",
                       fill="black")
     Path(out).parent.mkdir(parents=True, exist_ok=True)

@@ -1,16 +1,16 @@
 #!/bin/bash
 # The conditioned set of step 2: the shared samples plus the garment engine's body-varied pairs (each design
-# re-made on two sampled bodies), built into runs/dataset2. Skips what already exists.
+# re-made on two sampled bodies), built into runs/dataset3 (sketches on the geometric drape). Skips what exists.
 set -e
 cd "$(dirname "$0")/.."  # the repository root
 SRC="${GARMENTCODEDATA:-../shared/data/garmentcodedata}"
 if [ ! -d runs/engine_bodies ]; then
   .venv/bin/sewingldm engine sample --designs "$SRC" --bodies 2 --seed 7 --out runs/engine_bodies > runs/engine_bodies.log 2>&1
 fi
-if [ ! -f runs/dataset2/index.json ]; then
+if [ ! -f runs/dataset3/index.json ]; then
   # One folder of both (links, not copies): the dataset build reads a single GarmentCodeData-layout folder.
   rm -rf runs/combined && mkdir -p runs/combined
   cp -rs "$(realpath "$SRC")"/* runs/combined/
   cp -rs "$(realpath runs/engine_bodies)"/* runs/combined/
-  .venv/bin/sewingldm dataset build --src runs/combined --out runs/dataset2 > runs/dataset2.log 2>&1
+  .venv/bin/sewingldm dataset build --src runs/combined --out runs/dataset3 > runs/dataset3.log 2>&1
 fi

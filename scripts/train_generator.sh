@@ -2,7 +2,7 @@
 # Build the conditioned sets, then the two diffusion steps (each resumable: rerun to continue), logging to runs/*.log.
 #   TRAIN_THREADS=1 bash scripts/train_generator.sh    # on a machine shared with other jobs
 # Step 1 trains on the shared samples (runs/dataset); step 2 also on the garment engine's body-varied pairs
-# (runs/dataset2, scripts/engine_data.sh).
+# (runs/dataset3, scripts/engine_data.sh: sketches drawn on the geometric drape).
 set -e
 cd "$(dirname "$0")/.."  # the repository root
 THREADS="${TRAIN_THREADS:-2}"

@@ -7,7 +7,8 @@ import pytest
 from PIL import Image, ImageDraw
 
 from service.conditions.sketch import (
-    SKETCH_SIZE, SketchError, StrokeStyle, draw_sketch, preprocess_sketch, projected_views, random_style, sketch_input,
+    LOOKS, SKETCH_SIZE, SketchError, StrokeStyle, draped_views, draw_sketch, preprocess_sketch, projected_views, random_style,
+    sketch_input,
 )
 
 
@@ -19,10 +20,34 @@ def test_a_sketch_is_ink_on_zero_at_the_model_size(skirt_spec):
     assert x[0].max() < 0.5 and x[-1].max() < 0.5  # a margin around the drawing
 
 
-def test_the_back_view_mirrors_the_front_and_reverses_the_painters_order(skirt_spec):
-    views = projected_views(skirt_spec)
+@pytest.mark.parametrize("project", [projected_views, draped_views])
+def test_the_back_view_mirrors_the_front_and_reverses_the_painters_order(skirt_spec, project):
+    views = project(skirt_spec)
     assert len(views["front"]) == len(views["back"]) == len(skirt_spec.pattern.panels)
-    np.testing.assert_allclose(views["back"][-1][:, 0], -views["front"][0][:, 0])
+    np.testing.assert_allclose(views["back"][-1].outline[:, 0], -views["front"][0].outline[:, 0])
+    np.testing.assert_allclose(views["back"][-1].outline[:, 1], views["front"][0].outline[:, 1])
+
+
+@pytest.mark.parametrize("look", LOOKS)
+def test_every_look_draws_the_garment_where_the_clean_drawing_does(skirt_spec, look):
+    clean = preprocess_sketch(draw_sketch(skirt_spec, "front", StrokeStyle(width_px=3)))
+    other = preprocess_sketch(draw_sketch(skirt_spec, "front", StrokeStyle(look=look, width_px=3), np.random.default_rng(0)))
+    assert 0.01 < (other > 0.5).mean() < 0.5
+    # Ink of the other look lies near the clean lines: within 3 px at the model's size.
+    from service.conditions.sketch import max_filter
+
+    near = max_filter((clean > 0.3).astype(np.uint8), 7) > 0
+    assert ((other > 0.5) & near).sum() / (other > 0.5).sum() > 0.8
+
+
+def test_random_styles_cover_every_look():
+    rng = np.random.default_rng(0)
+    assert {random_style(rng).look for _ in range(60)} == set(LOOKS)
+
+
+def test_an_unknown_look_is_an_error(skirt_spec):
+    with pytest.raises(ValueError, match="look must be one of"):
+        draw_sketch(skirt_spec, "front", StrokeStyle(look="watercolour"))
 
 
 def test_drawings_are_deterministic_for_a_seed(skirt_spec):

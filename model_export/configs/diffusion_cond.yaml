@@ -4,8 +4,10 @@
 # Text and sketch are each dropped with probability 0.25.
 # Data: the shared samples plus the garment engine's body-varied pairs (every lower garment's design re-made on two
 # sampled bodies: `sewingldm engine sample --designs DIR --bodies 2 --seed 7`), so that the body condition has
-# something to learn from; variants stay on their design's side of the split.
-dataset_dir: runs/dataset2
+# something to learn from; variants stay on their design's side of the split. Sketches are drawn on the
+# geometric drape (service/conditions/drape.py), in three looks. Generator 1.2.0 resumed the 1.1.0 run (1,391
+# steps, 45 min, on flat-panel sketches) on these draped sketches, with the budget below.
+dataset_dir: runs/dataset3
 model_dir: service/models
 out_dir: runs/dit_cond
 step: 2
@@ -15,8 +17,8 @@ batch_size: 128
 learning_rate: 0.0002
 min_learning_rate: 0.00001
 warmup_steps: 100
-max_steps: 2000
-max_minutes: 45
+max_steps: 3300
+max_minutes: 105
 eval_interval: 100
 sketch_drop: 0.25
 threads: 2

@@ -18,7 +18,7 @@ from model_export.data import Sample
 from model_export.dataset import CAPTIONS_PER_SAMPLE, sample_body, sample_design, sample_rng
 from service.conditions.attributes import attribute_agreement, design_attributes, pattern_attributes
 from service.conditions.captions import caption_variants
-from service.conditions.sketch import StrokeStyle, draw_outlines, preprocess_sketch, projected_views
+from service.conditions.sketch import StrokeStyle, draped_views, draw_outlines, preprocess_sketch
 from service.inference.pipeline import GenerationFailed, GenerationRequest, PatternGenerator
 from service.pattern.metrics import ReconstructionScores
 
@@ -35,7 +35,7 @@ def sample_request(sample: Sample, conditions: tuple[str, ...], seed: int, steps
         prompt = captions[int(sample_rng(sample.sample_id, 1, "eval-pick").integers(len(captions)))]
     front = back = None
     if "sketch" in conditions:
-        views = projected_views(spec)
+        views = draped_views(spec, sample_body(sample))
         front = preprocess_sketch(draw_outlines(views["front"], StrokeStyle(width_px=2.0)))
         back = preprocess_sketch(draw_outlines(views["back"], StrokeStyle(width_px=2.0)))
     body = sample_body(sample) if "body" in conditions else {}

@@ -13,12 +13,15 @@ proportions (a mini skirt is wide and short, a maxi skirt tall) and takes absolu
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFilter
 
 from ..pattern.geometry import edge_polylines
+from .drape import BodyProxy, drape_pattern
 from ..pattern.placement import euler_to_matrix, panel_to_world
 from ..pattern.render import BODY_FRAME_CM
 from ..pattern.spec import Specification
@@ -28,6 +31,8 @@ CANVAS_PX = 256  # training drawings are made at twice the input size, then prep
 SKETCH_VIEWS = ("front", "back")
 INK_FLOOR = 0.12  # ink below this (paper texture, JPEG noise) is paper
 MARGIN = 0.06  # of the square's side, around the cropped drawing
+LOOKS = ("line", "pencil", "edges")
+LOOK_WEIGHTS = (0.45, 0.35, 0.2)  # of random styles
 
 
 class SketchError(ValueError):
@@ -35,30 +40,47 @@ class SketchError(ValueError):
 
 
 # ----------------------------------------------------------------------------------------------------------
-# Projection of the placed panels
+# Projection of the placed panels: flat as GarmentCode lays them out, or draped on the body
 # ----------------------------------------------------------------------------------------------------------
 
-def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str, list[np.ndarray]]:
-    """For each view, every panel's closed outline (M, 2) in cm on the frontal plane, far panels first.
+@dataclass(frozen=True)
+class ProjectedPanel:
+    """One panel on the frontal plane (cm): its closed outline (M, 2) and open lines drawn on it (folds)."""
 
-    The back view is seen from behind: x mirrored and the painter's order reversed.
-    """
-    placed = []
-    for panel in spec.pattern.panels.values():
-        outline_2d = np.concatenate([p[:-1] for p in edge_polylines(panel, samples_per_edge)])  # (M, 2)
-        world = panel_to_world(outline_2d, euler_to_matrix(panel.rotation), panel.translation)  # (M, 3)
-        placed.append((float(world[:, 2].mean()), world[:, :2]))
-    placed.sort(key=lambda item: item[0])  # far from a front viewer first
-    front = [xy.copy() for _, xy in placed]
-    back = [xy * np.array([-1.0, 1.0]) for _, xy in reversed(placed)]
+    outline: np.ndarray
+    lines: tuple[np.ndarray, ...] = ()
+
+
+def _views(placed: list[tuple[np.ndarray, list[np.ndarray]]]) -> dict[str, list[ProjectedPanel]]:
+    """World outlines (M, 3) with their lines -> both views, far panels first; the back view is seen from
+    behind: x mirrored and the painter's order reversed."""
+    order = sorted(placed, key=lambda item: float(item[0][:, 2].mean()))  # far from a front viewer first
+    mirror = np.array([-1.0, 1.0])
+    front = [ProjectedPanel(world[:, :2].copy(), tuple(line[:, :2] for line in lines)) for world, lines in order]
+    back = [ProjectedPanel(world[:, :2] * mirror, tuple(line[:, :2] * mirror for line in lines)) for world, lines in reversed(order)]
     return {"front": front, "back": back}
 
 
-def projected_outlines(spec: Specification, view: str, samples_per_edge: int = 12) -> list[np.ndarray]:
-    """The outlines of one view (see `projected_views`)."""
+def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str, list[ProjectedPanel]]:
+    """For each view, every panel laid out flat where GarmentCode places it, far panels first."""
+    placed = []
+    for panel in spec.pattern.panels.values():
+        outline_2d = np.concatenate([p[:-1] for p in edge_polylines(panel, samples_per_edge)])  # (M, 2)
+        placed.append((panel_to_world(outline_2d, euler_to_matrix(panel.rotation), panel.translation), []))
+    return _views(placed)
+
+
+def draped_views(spec: Specification, body: Mapping[str, float] | None = None, proxy: BodyProxy | None = None,
+                 folds: bool = True) -> dict[str, list[ProjectedPanel]]:
+    """For each view, every panel as worn on the body (`drape.drape_pattern`), far panels first."""
+    return _views([(p.outline, p.folds) for p in drape_pattern(spec, body, proxy, folds=folds)])
+
+
+def sketch_views(spec: Specification, view: str, body: Mapping[str, float] | None = None, flat: bool = False) -> list[ProjectedPanel]:
+    """The panels of one view: draped on the body (the default), or laid out flat."""
     if view not in SKETCH_VIEWS:
         raise ValueError(f"view must be one of {SKETCH_VIEWS}, not {view!r}")
-    return projected_views(spec, samples_per_edge)[view]
+    return (projected_views(spec) if flat else draped_views(spec, body))[view]
 
 
 # ----------------------------------------------------------------------------------------------------------
@@ -69,6 +91,7 @@ def projected_outlines(spec: Specification, view: str, samples_per_edge: int = 1
 class StrokeStyle:
     """How a drawing is made: a clean one is the default; `random_style` draws hand-made looking ones."""
 
+    look: str = "line"  # one of LOOKS: clean line art, pencil strokes of varying pressure, an edge map of a photo
     width_px: float = 2.0
     jitter_cm: float = 0.0  # smooth wobble of the stroke
     rotation_deg: float = 0.0
@@ -88,8 +111,10 @@ class StrokeStyle:
 
 def random_style(rng: np.random.Generator) -> StrokeStyle:
     """A random drawing style: clean line art, hand drawings and edge maps of photos all fall in it."""
+    look = str(rng.choice(LOOKS, p=LOOK_WEIGHTS))
     return StrokeStyle(
-        width_px=float(rng.uniform(1.0, 5.0)),
+        look=look,
+        width_px=float(rng.uniform(1.0, 5.0)) if look != "edges" else float(rng.uniform(1.0, 2.0)),
         jitter_cm=float(rng.choice([0.0, rng.uniform(0.1, 1.2)], p=[0.3, 0.7])),
         rotation_deg=float(rng.normal(0.0, 2.5)),
         scale=(float(rng.uniform(0.9, 1.1)), float(rng.uniform(0.9, 1.1))),
@@ -102,7 +127,7 @@ def random_style(rng: np.random.Generator) -> StrokeStyle:
         blur_px=float(rng.choice([0.0, rng.uniform(0.3, 1.2)], p=[0.5, 0.5])),
         noise=float(rng.choice([0.0, rng.uniform(0.01, 0.08)], p=[0.5, 0.5])),
         closing_px=int(rng.choice([0, 3], p=[0.9, 0.1])),
-        light_on_dark=bool(rng.random() < 0.2),
+        light_on_dark=bool(rng.random() < (0.5 if look == "edges" else 0.15)),  # edge detectors draw white on black
         tint=tuple(float(v) for v in (rng.uniform(0.0, 0.5, 3) if rng.random() < 0.3 else np.zeros(3))),
     )
 
@@ -132,19 +157,36 @@ def _wobble(outline: np.ndarray, jitter_cm: float, rng: np.random.Generator) -> 
     return outline + smooth * np.sqrt(5.0)
 
 
-def _stroke(draw: ImageDraw.ImageDraw, pixels: np.ndarray, style: StrokeStyle, rng: np.random.Generator) -> None:
-    """Stroke a closed polyline, leaving out short pieces when the style breaks strokes."""
-    closed = np.vstack([pixels, pixels[:1]])
+def _pressure(n: int, rng: np.random.Generator) -> np.ndarray:
+    """A pencil's pressure along n segments: smooth noise in [0.3, 1]."""
+    knots = rng.uniform(0.3, 1.0, max(2, n // 6 + 2))
+    return np.interp(np.linspace(0, len(knots) - 1, n), np.arange(len(knots)), knots)
+
+
+def _stroke(draw: ImageDraw.ImageDraw, pixels: np.ndarray, style: StrokeStyle, rng: np.random.Generator, closed: bool = True) -> None:
+    """Stroke a polyline (closed unless told), leaving out short pieces when the style breaks strokes; a pencil
+    varies its pressure (darkness and width) along the stroke."""
+    path = np.vstack([pixels, pixels[:1]]) if closed else pixels
     width = max(1, int(round(style.width_px)))
-    if style.break_fraction <= 0.0:
-        draw.line(closed.ravel().tolist(), fill=255, width=width, joint="curve")
+    segments = len(path) - 1
+    if segments < 1:
         return
-    keep = rng.random(len(closed) - 1) >= style.break_fraction
+    if style.look == "pencil":
+        keep = rng.random(segments) >= style.break_fraction
+        for k, pressure in zip(range(segments), _pressure(segments, rng)):
+            if keep[k]:
+                draw.line([tuple(path[k]), tuple(path[k + 1])], fill=int(255 * pressure),
+                          width=max(1, int(round(style.width_px * (0.5 + 0.7 * pressure)))))
+        return
+    if style.break_fraction <= 0.0:
+        draw.line(path.ravel().tolist(), fill=255, width=width, joint="curve")
+        return
+    keep = rng.random(segments) >= style.break_fraction
     run: list[tuple[float, float]] = []
-    for k in range(len(closed) - 1):
+    for k in range(segments):
         if keep[k]:
-            run = run or [tuple(closed[k])]
-            run.append(tuple(closed[k + 1]))
+            run = run or [tuple(path[k])]
+            run.append(tuple(path[k + 1]))
         elif run:
             draw.line(run, fill=255, width=width, joint="curve")
             run = []
@@ -158,32 +200,67 @@ def draw_sketch(
     style: StrokeStyle | None = None,
     rng: np.random.Generator | None = None,
     canvas_px: int = CANVAS_PX,
+    body: Mapping[str, float] | None = None,
+    flat: bool = False,
 ) -> Image.Image:
-    """A line drawing of the placed pattern in the body frame (dark ink on light paper unless styled)."""
-    return draw_outlines(projected_outlines(spec, view), style, rng, canvas_px)
+    """A line drawing of the pattern as worn on the body (or laid out flat) in the body frame, dark ink on light
+    paper unless styled."""
+    return draw_outlines(sketch_views(spec, view, body, flat), style, rng, canvas_px)
+
+
+def _photo_edges(panels: list[ProjectedPanel], style: StrokeStyle, rng: np.random.Generator, canvas_px: int) -> Image.Image:
+    """The ink of an edge detector run on a photo of the garment: panels filled in shades of one fabric on a
+    light ground, fold lines as shadows, texture noise and blur; ink where the brightness changes sharply."""
+    photo = Image.new("L", (canvas_px, canvas_px), int(rng.uniform(200, 250)))
+    draw = ImageDraw.Draw(photo)
+    base = rng.uniform(60, 170)
+    for panel in panels:
+        pixels = _to_pixels(panel.outline, style, canvas_px)
+        draw.polygon(pixels.ravel().tolist(), fill=int(np.clip(base + rng.normal(0, 18), 20, 235)))
+        for line in panel.lines:
+            draw.line(_to_pixels(line, style, canvas_px).ravel().tolist(), fill=int(max(base - 40, 5)), width=2)
+    texture = rng.normal(0.0, rng.uniform(2.0, 6.0), (canvas_px, canvas_px)).astype(np.float32)  # weave, grain
+    noisy = Image.fromarray(np.clip(np.asarray(photo, dtype=np.float32) + texture, 0, 255).astype(np.uint8), "L")
+    image = np.asarray(noisy.filter(ImageFilter.GaussianBlur(1.2)), dtype=np.float32)
+    gradient = np.zeros_like(image)
+    gradient[:, 1:] += np.abs(np.diff(image, axis=1))
+    gradient[1:, :] += np.abs(np.diff(image, axis=0))
+    edges = (gradient > rng.uniform(9.0, 14.0)).astype(np.uint8) * 255
+    if style.width_px >= 1.5:
+        edges = max_filter(edges, 2)
+    return Image.fromarray(edges, "L")
 
 
 def draw_outlines(
-    outlines: list[np.ndarray],
+    panels: list[ProjectedPanel],
     style: StrokeStyle | None = None,
     rng: np.random.Generator | None = None,
     canvas_px: int = CANVAS_PX,
 ) -> Image.Image:
-    """Projected outlines (far first, cm) -> an "L" or "RGB" image; one projection serves many styles."""
+    """Projected panels (far first, cm) -> an "L" or "RGB" image; one projection serves many styles."""
     style = style or StrokeStyle()
     rng = rng or np.random.default_rng(0)
-    ink = Image.new("L", (canvas_px, canvas_px), 0)
-    draw = ImageDraw.Draw(ink)
-    for outline in outlines:
-        if style.jitter_cm > 0.0:
-            outline = _wobble(outline, style.jitter_cm, rng)
-        pixels = _to_pixels(outline, style, canvas_px)
-        # Paper first: a nearer panel hides the strokes of the panels behind it.
-        draw.polygon(pixels.ravel().tolist(), fill=0)
-        _stroke(draw, pixels, style, rng)
-        if style.double_offset_px > 0.0:
-            offset = rng.normal(0.0, style.double_offset_px, 2)
-            _stroke(draw, pixels + offset, style, rng)
+    if style.look not in LOOKS:
+        raise ValueError(f"look must be one of {LOOKS}, not {style.look!r}")
+    if style.look == "edges":
+        ink = _photo_edges(panels, style, rng, canvas_px)
+    else:
+        ink = Image.new("L", (canvas_px, canvas_px), 0)
+        draw = ImageDraw.Draw(ink)
+        for panel in panels:
+            outline, lines = panel.outline, list(panel.lines)
+            if style.jitter_cm > 0.0:
+                outline = _wobble(outline, style.jitter_cm, rng)
+            pixels = _to_pixels(outline, style, canvas_px)
+            # Paper first: a nearer panel hides the strokes of the panels behind it.
+            draw.polygon(pixels.ravel().tolist(), fill=0)
+            _stroke(draw, pixels, style, rng)
+            if style.double_offset_px > 0.0:
+                offset = rng.normal(0.0, style.double_offset_px, 2)
+                _stroke(draw, pixels + offset, style, rng)
+            for line in lines:  # folds: thinner, lighter strokes
+                thin = dataclasses.replace(style, width_px=max(1.0, style.width_px * 0.6))
+                _stroke(draw, _to_pixels(line, style, canvas_px), thin, rng, closed=False)
     if style.closing_px:
         closed = -max_filter(-max_filter(np.asarray(ink, dtype=np.int16), style.closing_px), style.closing_px)
         ink = Image.fromarray(closed.astype(np.uint8), "L")
@@ -294,6 +371,7 @@ def preprocess_sketch(image: Image.Image, size: int = SKETCH_SIZE) -> np.ndarray
     return np.clip(out.astype(np.float32) / max(peak, 64.0), 0.0, 1.0)
 
 
-def sketch_input(spec: Specification, view: str, style: StrokeStyle | None = None, rng: np.random.Generator | None = None) -> np.ndarray:
-    """The model input (SKETCH_SIZE, SKETCH_SIZE) of one drawing of the pattern: draw, then preprocess."""
-    return preprocess_sketch(draw_sketch(spec, view, style, rng))
+def sketch_input(spec: Specification, view: str, style: StrokeStyle | None = None, rng: np.random.Generator | None = None,
+                 body: Mapping[str, float] | None = None) -> np.ndarray:
+    """The model input (SKETCH_SIZE, SKETCH_SIZE) of one drawing of the pattern as worn: draw, then preprocess."""
+    return preprocess_sketch(draw_sketch(spec, view, style, rng, body=body))
