@@ -147,6 +147,44 @@ def engine_grid(data_dir: str | Path, out: str | Path, scale_px_per_cm: float = 
     sheet.save(out)
 
 
+DRAPE_SAMPLES = ["rand_04ANOD2PBA", "rand_023FMIGQK0", "rand_0ST16BRT1M", "rand_04IMMO8WDD", "rand_0BC49T2K2O",
+                 "rand_1328ERLDIC", "rand_0VETSMXGD4", "rand_1GRF3I4SCU", "rand_0O9URARTRE", "rand_0734NLMRN9",
+                 "rand_194LO8IL86", "rand_1CD3YYRON6"]
+
+
+def drape_grid(data_dir: str | Path, out: str | Path, tile_px: int = 160) -> None:
+    """For a dozen real garments: the flat-panel projection, then the drape as clean line art (front), pencil,
+    photo edge map, two random styles, and the back: each as the model sees it (after preprocess_sketch)."""
+    from PIL import Image, ImageDraw
+
+    from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch, random_style
+    from service.pattern.spec import load_specification
+
+    columns = ["flat panels", "drape: line", "pencil", "edge map", "random", "random", "back: line"]
+    label_h = 18
+    sheet = Image.new("L", (tile_px * len(columns), label_h + tile_px * len(DRAPE_SAMPLES)), 255)
+    draw = ImageDraw.Draw(sheet)
+    for c, name in enumerate(columns):
+        draw.text((c * tile_px + 4, 3), name, fill=0)
+    for r, sample_id in enumerate(DRAPE_SAMPLES):
+        spec = load_specification(Path(data_dir) / sample_id / f"{sample_id}_specification.json")
+        rng = np.random.default_rng(r)
+        images = [draw_sketch(spec, "front", StrokeStyle(width_px=2.5), flat=True),
+                  draw_sketch(spec, "front", StrokeStyle(width_px=2.5)),
+                  draw_sketch(spec, "front", StrokeStyle(look="pencil", width_px=2.5), rng),
+                  draw_sketch(spec, "front", StrokeStyle(look="edges", width_px=1.5), rng),
+                  draw_sketch(spec, "front", random_style(rng), rng),
+                  draw_sketch(spec, "front", random_style(rng), rng),
+                  draw_sketch(spec, "back", StrokeStyle(width_px=2.5))]
+        for c, image in enumerate(images):
+            ink = preprocess_sketch(image)  # (128, 128), what the model sees
+            tile = Image.fromarray(np.round(255 - 255 * ink).astype(np.uint8), "L").resize((tile_px, tile_px))
+            sheet.paste(tile, (c * tile_px, label_h + r * tile_px))
+        draw.text((4, label_h + r * tile_px + 2), sample_id, fill=0)
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    sheet.save(out)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="figure", required=True)
@@ -160,8 +198,13 @@ def main() -> None:
     e = sub.add_parser("engine")
     e.add_argument("--data", default="../shared/data/garmentcodedata")
     e.add_argument("--out", default="docs/engine_grid.png")
+    r = sub.add_parser("drape")
+    r.add_argument("--data", default="../shared/data/garmentcodedata")
+    r.add_argument("--out", default="docs/drape_grid.png")
     args = parser.parse_args()
-    if args.figure == "dataset":
+    if args.figure == "drape":
+        drape_grid(args.data, args.out)
+    elif args.figure == "dataset":
         dataset_grid(args.dataset, args.out)
     elif args.figure == "engine":
         engine_grid(args.data, args.out)

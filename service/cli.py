@@ -8,11 +8,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from importlib.metadata import entry_points
 from pathlib import Path
 
-import numpy as np
 
 from .pattern.compare import compare_patterns
 from .pattern.render import VIEWS, render_png, render_svg
@@ -64,7 +62,7 @@ def cmd_roundtrip(args) -> int:
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     exact = failed = 0
-    worst_vertex = worst_world = worst_curvature = 0.0
+    worst_vertex = worst_curvature = 0.0
     for path in tqdm(files, desc="roundtrip", unit="pattern", disable=not sys.stderr.isatty()):
         try:
             spec = load_specification(path)

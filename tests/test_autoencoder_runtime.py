@@ -1,6 +1,5 @@
 """The committed auto-encoder through onnxruntime: manifest, codes, decoding, reconstruction."""
 
-import json
 
 import numpy as np
 import pytest

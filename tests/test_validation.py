@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 from conftest import needs_shared_data
-from service.pattern.spec import parse_specification
 from service.pattern.validation import validate_document, validate_specification
 
 

@@ -15,7 +15,6 @@ from dataclasses import asdict, dataclass
 
 import torch
 import torch.nn as nn
-import torch.nn.functional as F
 
 NUM_SLOTS, MAX_EDGES, NUM_FEATURES = 39, 37, 29
 

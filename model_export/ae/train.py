@@ -9,7 +9,6 @@ config, history, statistics), which a rerun resumes from. Training stops at `max
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import asdict, dataclass, field

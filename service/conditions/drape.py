@@ -9,16 +9,19 @@ what people draw). Three parts:
   front/back offset of each section were read off GarmentCode's mean body mesh (mean_all.obj).
 - Fabric coordinates of a panel: its lateral position `u` around the tube and its depth `s` down it. A plain
   panel takes them from its placement. A *fan* (a panel hanging from a circular arc, as in circle skirts)
-  is unrolled first: depth is the distance below the arc, lateral position the arc length along it, so its
-  whole hem hangs at one height instead of rising at the sides as the flat fan does.
-- The wrap: at every depth a panel spans a fixed angle of its tube, the angle of its tightest level (where it
-  fits the body), so panels that wrap the body follow it and the side seams of front and back panels meet.
-  Where the panel is wider than the body there, the fabric hangs under gravity as a cone: the silhouette
-  takes a share of the extra width (`HANG_SHARE`), the rest falls into folds (a wave of the radius, in phase
-  around the tube, so folds run across seams), and the cone's slant shortens the drop.
+  is unrolled first: depth is the distance below the arc, lateral position the arc length at the point's own
+  radius, so its whole hem hangs at one height instead of rising at the sides as the flat fan does. Fans and
+  bottom panels then hang from what their top is stitched to (GarmentCode lays tiers out with gaps).
+- The wrap: panels side by side around a tube form a layer (bodice, waistband, bottom, sleeves, ...). At each
+  depth the layer's fabric circumference is the sum of its panels' widths, and a lateral position becomes an
+  angle at the radius that fabric wraps at (the body's, or the fabric's own where it is wider), so panels
+  that wrap the body follow it and the side seams of front and back meet. Where the fabric is wider than the
+  body it hangs under gravity as a cone: the silhouette takes a share of the extra radius (`HANG_SHARE`), the
+  rest falls into folds (a wave of the radius, in phase around the tube, so folds run across seams), and the
+  cone's slant shortens the drop.
 
 `drape_pattern` returns each panel's draped outline (M, 3) in the order of its flat outline, and fold lines.
-About 2 ms a garment (benchmarks/drape_speed.py).
+About 220 garments per CPU second (benchmarks/drape_speed.py).
 """
 
 from __future__ import annotations
@@ -35,7 +38,6 @@ from ..pattern.spec import Panel, Specification
 from .body import complete_measurements
 
 DRAPE_SAMPLES = 10  # points per curved edge
-LEVELS = 24  # depth levels per panel at which its width is measured
 EASE = 1.02  # a panel never lies closer to the body than this share of its radius ...
 EASE_CM = 0.4  # ... plus this much
 HANG_SHARE = 0.55  # of a hanging panel's extra radius that shows in the silhouette; the rest is folds
@@ -91,8 +93,7 @@ class Tube:
 
 def _ellipse_half_width(circumference: float, ratio: float) -> float:
     """Half-width a of the ellipse with half-depth ratio * a and this perimeter (Ramanujan's first approximation)."""
-    b_over_a = ratio
-    unit = np.pi * (3.0 * (1.0 + b_over_a) - np.sqrt((3.0 + b_over_a) * (1.0 + 3.0 * b_over_a)))  # perimeter at a = 1
+    unit = np.pi * (3.0 * (1.0 + ratio) - np.sqrt((3.0 + ratio) * (1.0 + 3.0 * ratio)))  # the perimeter at a = 1
     return circumference / unit
 
 
@@ -386,7 +387,8 @@ def _hang_from_partners(spec: Specification, worlds: dict, edge_points: dict, fa
 
     A panel's top edges: those of its fan arc, or for other bottom panels those in the upper quarter of the panel
     stitched to another panel whose centre is higher."""
-    tops: dict[str, list[tuple[str, int]]] = {}
+    tops: dict[str, list[int]] = {}  # a panel's top edges
+    partners: dict[str, list[tuple[str, int]]] = {}  # the (panel, edge) they are stitched to
     for stitch in spec.pattern.stitches:
         a, b = stitch[0], stitch[1]
         for this, other in ((a, b), (b, a)):
@@ -401,14 +403,14 @@ def _hang_from_partners(spec: Specification, worlds: dict, edge_points: dict, fa
                 top = edge_y > y.max() - 0.25 * (y.max() - y.min()) and worlds[other.panel][:, 1].mean() > y.mean()
             else:
                 top = False
-            if top:
-                tops.setdefault(name, []).append((name, this.edge))
-                tops.setdefault(name + "\0partners", []).append((other.panel, other.edge))
-    for name in sorted((n for n in tops if "\0" not in n), key=lambda n: -float(worlds[n][:, 1].max())):
-        own = np.concatenate([edge_points[name][e] for _, e in tops[name]])
-        seams = np.concatenate([edge_points[p][e] for p, e in tops[name + "\0partners"] if e < len(edge_points[p])])
-        # A fan's arc is one height once worn: its top; any other top edge: its mean height.
-        own_y = float(worlds[name][:, 1].max()) if name in fans else float(own[:, 1].mean())
+            if top and other.edge < len(edge_points[other.panel]):
+                tops.setdefault(name, []).append(this.edge)
+                partners.setdefault(name, []).append((other.panel, other.edge))
+    for name in sorted(tops, key=lambda n: -float(worlds[n][:, 1].max())):
+        seams = np.concatenate([edge_points[p][e] for p, e in partners[name]])
+        # A fan's arc is one height once worn: the fan's top; other top edges: their mean height.
+        own_y = float(worlds[name][:, 1].max()) if name in fans else float(
+            np.concatenate([edge_points[name][e] for e in tops[name]])[:, 1].mean())
         # Never through the floor: a tier longer than the room below its seam (GarmentCode lets levels overlap
         # flat) stops at the floor.
         shift = np.array([0.0, max(float(seams[:, 1].mean()) - own_y, -float(worlds[name][:, 1].min())), 0.0])
