@@ -246,8 +246,13 @@ class _Placed:
 
 
 def _layer(name: str) -> str:
-    """Panels that lie side by side around a tube (their widths add up to its circumference) share a layer."""
-    for key in ("cuff", "wb_", "hood", "collar", "sleeve", "torso", "pant"):
+    """Panels that lie side by side around a tube (their widths add up to its circumference) share a layer.
+
+    Cuffs share the layer of their sleeve or trouser leg (they lie below it, so no width is counted twice):
+    one layer has one drop profile, so a cuff stays on the hem it is sewn to."""
+    if "sleeve" in name or name.startswith("sl_"):
+        return "sleeve"
+    for key in ("wb_", "hood", "collar", "torso", "pant"):
         if key in name:
             return key
     return "bottom"
@@ -377,7 +382,8 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
 
 
 def _is_bottom(name: str) -> bool:
-    return name.startswith(("skirt", "ins_skirt", "pant_")) and "cuff" not in name
+    """Skirts, tiers, godets, trouser legs and their cuffs: panels that hang from what they are sewn to."""
+    return name.startswith(("skirt", "ins_skirt", "pant_"))
 
 
 def _hang_from_partners(spec: Specification, worlds: dict, edge_points: dict, fans: dict[str, list[int]]) -> None:
