@@ -218,14 +218,19 @@ def _unrolled_fan(points: np.ndarray, centre: np.ndarray, radius: float, flat_to
     return np.stack([centre[0] + rho * theta, flat_top - (rho - radius)], axis=1)
 
 
-def _level_widths(u: np.ndarray, s: np.ndarray, levels: np.ndarray) -> np.ndarray:
-    """Width (L,) inside the closed polygon (u, s) (M,) on each level s = const (0 where it does not reach)."""
-    a_u, a_s = u, s
-    b_u, b_s = np.roll(u, -1), np.roll(s, -1)
+def _crossings(u: np.ndarray, s: np.ndarray, levels: np.ndarray) -> np.ndarray:
+    """Where the closed polygon (u, s) (M,) crosses each horizontal line s = level (L,): u (L, M), NaN where a
+    segment does not cross it."""
+    a_u, a_s, b_u, b_s = u, s, np.roll(u, -1), np.roll(s, -1)
     ys = levels[:, None]  # (L, 1)
     crosses = (a_s <= ys) != (b_s <= ys)  # (L, M)
     ds = np.where(b_s != a_s, b_s - a_s, 1.0)
-    x = np.sort(np.where(crosses, a_u + (ys - a_s) * (b_u - a_u) / ds, np.nan), axis=1)  # (L, M) crossings first
+    return np.where(crosses, a_u + (ys - a_s) * (b_u - a_u) / ds, np.nan)
+
+
+def _level_widths(u: np.ndarray, s: np.ndarray, levels: np.ndarray) -> np.ndarray:
+    """Width (L,) inside the closed polygon (u, s) (M,) on each level s = const (0 where it does not reach)."""
+    x = np.sort(_crossings(u, s, levels), axis=1)  # (L, M) crossings first, NaN last
     m = x.shape[1] // 2 * 2
     return np.nansum(x[:, 1:m:2] - x[:, 0:m:2], axis=1)  # inside between crossings 0-1, 2-3, ...
 
@@ -321,12 +326,8 @@ def _fold_lines(p: _Placed, profile: _LayerProfile) -> list[np.ndarray]:
 
 def _inside(outline_u: np.ndarray, outline_s: np.ndarray, u: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Whether each point (u, s) (N,) lies inside the closed polygon (outline_u, outline_s) (M,), even-odd rule."""
-    a_u, a_s = outline_u[None], outline_s[None]  # (1, M)
-    b_u, b_s = np.roll(outline_u, -1)[None], np.roll(outline_s, -1)[None]
-    crosses = (a_s <= s[:, None]) != (b_s <= s[:, None])  # (N, M)
-    ds = np.where(b_s != a_s, b_s - a_s, 1.0)
-    x = a_u + (s[:, None] - a_s) * (b_u - a_u) / ds
-    return (np.sum(crosses & (x > u[:, None]), axis=1) % 2).astype(bool)
+    right_of_point = _crossings(outline_u, outline_s, s) > u[:, None]  # (N, M); NaN (no crossing) compares False
+    return (right_of_point.sum(axis=1) % 2).astype(bool)
 
 
 def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, proxy: BodyProxy | None = None,
