@@ -1,9 +1,12 @@
-"""Garment sketches: line drawings of a placed pattern, their augmentations, and the one preprocessing step.
+"""Garment sketches: line drawings of a pattern as worn, their looks and augmentations, and the one
+preprocessing step.
 
-`draw_sketch` projects the panels placed in 3D orthographically onto the frontal plane (front or back view),
-paints them far-to-near so that nearer panels hide what is behind them, and strokes every outline: the
-result shows the silhouette and the visible seams. It draws in the body frame (`BODY_FRAME_CM`), the same
-for every garment.
+`draw_sketch` drapes the panels on the body (`drape.drape_pattern`; `flat=True`: as GarmentCode lays them
+out), projects them orthographically onto the frontal plane (front or back view), paints them far-to-near
+so that nearer panels hide what is behind them, and strokes every outline and fold line: the result shows
+the silhouette, the visible seams and the folds. It draws in the body frame (`BODY_FRAME_CM`), the same for
+every garment, in one of three looks: clean line art, pencil strokes of varying pressure, or the edge map of
+a synthetic photo.
 
 `preprocess_sketch` turns *any* image into the model's input: ink = 1 on a 0 background, cropped to the
 drawing and centred in a square. Training runs every drawing through it exactly as the service runs an
@@ -247,6 +250,7 @@ def draw_outlines(
     else:
         ink = Image.new("L", (canvas_px, canvas_px), 0)
         draw = ImageDraw.Draw(ink)
+        thin = dataclasses.replace(style, width_px=max(1.0, style.width_px * 0.6))  # folds: thinner strokes
         for panel in panels:
             outline, lines = panel.outline, list(panel.lines)
             if style.jitter_cm > 0.0:
@@ -258,8 +262,7 @@ def draw_outlines(
             if style.double_offset_px > 0.0:
                 offset = rng.normal(0.0, style.double_offset_px, 2)
                 _stroke(draw, pixels + offset, style, rng)
-            for line in lines:  # folds: thinner, lighter strokes
-                thin = dataclasses.replace(style, width_px=max(1.0, style.width_px * 0.6))
+            for line in lines:
                 _stroke(draw, _to_pixels(line, style, canvas_px), thin, rng, closed=False)
     if style.closing_px:
         closed = -max_filter(-max_filter(np.asarray(ink, dtype=np.int16), style.closing_px), style.closing_px)
