@@ -156,7 +156,6 @@ class BodyProxy:
         head_depths = np.array([0.0, 0.35 * m["head_l"], m["head_l"] + 4.0])
         self.head = Tube("head", np.array([0.0, head_top, 0.0]), -up, front_z, side_x, head_depths,
                          np.array([6.5, 8.0, 6.5]), np.array([8.0, 10.0, 7.0]), np.array([-1.0, -1.0, -2.0]))
-        self.head_bottom = head_top - head_depths[-1]
 
     def tube_for(self, name: str, world: np.ndarray) -> Tube:
         """The tube a placed panel (world outline (M, 3)) hangs on: by its name where that says, else by where it is."""
@@ -344,8 +343,8 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
         rotation = euler_to_matrix(panel.rotation)
         fan = _fan(panel, flat)
         unroll = (lambda q, fan=fan: _unrolled_fan(q, *fan[:2], flat_top=float(flat[:, 1].max()))) if fan else (lambda q: q)
-        worlds[name] = panel_to_world(unroll(flat), rotation, panel.translation)  # (M, 3)
         edge_points[name] = [panel_to_world(unroll(line), rotation, panel.translation) for line in polylines]
+        worlds[name] = outline_of_polylines(edge_points[name])  # (M, 3)
         # The panel's outside: GarmentCode mirrors back panels instead of turning them, so the outline's winding
         # (counterclockwise: +z of the panel) says which way the panel faces.
         normals[name] = rotation[:, 2] * (1.0 if polygon_area(flat) >= 0 else -1.0)
@@ -372,12 +371,12 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
     crotch = proxy.heights["crotch"]
     for p, leg, height in placed:
         draped = _wrapped(p, profiles[p.layer], p.s, p.u)
-        lines = _fold_lines(p, profiles[p.layer]) if folds else []
         if leg is not None:
             on_leg = _wrapped(leg, profiles[leg.layer], leg.s, leg.u)
             weight = np.clip((crotch + PANTS_BLEND_CM / 2 - height) / PANTS_BLEND_CM, 0.0, 1.0)[:, None]  # 1: leg
             draped = draped * (1.0 - weight) + on_leg * weight
-            lines = _fold_lines(leg, profiles[leg.layer]) if folds else []
+        folded = leg if leg is not None else p  # a trouser leg's folds are those of its leg part
+        lines = _fold_lines(folded, profiles[folded.layer]) if folds else []
         out.append(DrapedPanel(p.name, draped, lines))
     return out
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFilter
 
-from ..pattern.geometry import edge_polylines
+from ..pattern.geometry import outline
 from .drape import BodyProxy, drape_pattern
 from ..pattern.placement import euler_to_matrix, panel_to_world
 from ..pattern.render import BODY_FRAME_CM
@@ -68,7 +68,7 @@ def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str
     """For each view, every panel laid out flat where GarmentCode places it, far panels first."""
     placed = []
     for panel in spec.pattern.panels.values():
-        outline_2d = np.concatenate([p[:-1] for p in edge_polylines(panel, samples_per_edge)])  # (M, 2)
+        outline_2d = outline(panel, samples_per_edge)  # (M, 2)
         placed.append((panel_to_world(outline_2d, euler_to_matrix(panel.rotation), panel.translation), []))
     return _views(placed)
 

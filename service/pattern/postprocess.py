@@ -127,7 +127,7 @@ class _Outline:
         kinds = [e["curvature"]["type"] if "curvature" in e else curves.STRAIGHT for e in edges]
         params = [e["curvature"]["params"] if "curvature" in e else None for e in edges]
         polylines = curves.sample_edges(vertices, np.roll(vertices, -1, axis=0), kinds, params, geometry.CURVE_SAMPLES)
-        points = np.concatenate([p[:-1] for p in polylines])
+        points = geometry.outline_of_polylines(polylines)
         owner = np.repeat(np.arange(n), [len(p) - 1 for p in polylines])
         return cls(rows, vertices, polylines, points, owner, self_intersections(points))
 

@@ -15,7 +15,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 from PIL import Image, ImageDraw
 
-from .geometry import edge_polylines
+from .geometry import edge_polylines, outline_of_polylines
 from .placement import euler_to_matrix, panel_to_world
 from .spec import Specification
 
@@ -65,7 +65,7 @@ def pattern_drawing(spec: Specification, view: str = "flat") -> Drawing:
         for name, panel in panels.items():
             pieces = [p + offsets[name] for p in edge_polylines(panel, 16)]
             edge_points[name] = pieces
-            outline = np.concatenate([p[:-1] for p in pieces])
+            outline = outline_of_polylines(pieces)
             outlines.append((name, outline))
             labels.append((name, outline.mean(axis=0)))
         for number, stitch in enumerate(spec.pattern.stitches):
@@ -79,7 +79,7 @@ def pattern_drawing(spec: Specification, view: str = "flat") -> Drawing:
     placed = []
     for name, panel in panels.items():
         rotation = euler_to_matrix(panel.rotation)
-        outline_2d = np.concatenate([p[:-1] for p in edge_polylines(panel, 16)])
+        outline_2d = outline_of_polylines(edge_polylines(panel, 16))
         world = panel_to_world(outline_2d, rotation, panel.translation)  # (M, 3)
         placed.append((float(world[:, 2].mean()), name, world))
     # Painter's order: the panels nearest to the viewer are drawn last.
