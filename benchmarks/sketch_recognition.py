@@ -1,6 +1,7 @@
 """Benchmark: does sketch-only generation recognise the garment in fashion flats drawn by people?
 
     python benchmarks/sketch_recognition.py [--model-dir DIR] [--seeds 2] [--steps 12] [--guidance 3] [--threads T]
+                                            [--bare | --reader-only]
 
 For every test flat (`benchmarks/flats.py`) x style x seed: the drawing goes through `preprocess_sketch`, as an
 upload does, and the generator gets it as its only condition (no prompt, front view only). The generated
@@ -9,6 +10,10 @@ pants, dress), sleeves or not, a hood or not, a skirt or pants or no bottom. A g
 valid pattern in the allowed attempts), returns an invalid pattern or cannot be read counts as wrong on all
 four. Prints a table per garment and per style, the per-property and all-four accuracy, the failures, and a
 one-line summary; the target is all four right in at least 90% of the drawings, and no failure.
+
+The generator is the service's: the sketch reader turns the drawing into a prompt, and draws that contradict
+it are redrawn. `--bare` measures the denoiser on the sketch alone (no reader, no redraws); `--reader-only`
+scores the sketch reader's own reading of each drawing, without generating.
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from flats import EXPECTED_SCHEMA, FLATS, STYLE_NAMES, draw_flat  # noqa: E402
 
-from service.conditions.attributes import NONE, GarmentAttributes, pattern_attributes  # noqa: E402
+from service.conditions.attributes import NONE, GarmentAttributes, defining_properties, pattern_attributes  # noqa: E402
 from service.conditions.sketch import preprocess_sketch  # noqa: E402
 from service.inference.pipeline import (  # noqa: E402
     DEFAULT_GUIDANCE, DEFAULT_STEPS, GenerationFailed, GenerationRequest, PatternGenerator,
@@ -38,24 +43,22 @@ TARGET = 0.90  # share of drawings with all four properties right
 def checked_properties(attributes: GarmentAttributes) -> dict:
     """The four scored properties of a pattern's attributes, in the flats' `EXPECTED_SCHEMA` terms.
 
-    kind: as read (a jumpsuit or an unreadable garment matches no flat); sleeves: either side has a sleeve
-    longer than "sleeveless"; hood: the collar is a hood; bottom: "pants", "skirt" (any skirt), None (no
-    bottom), or "unknown" when the bottom's panels could not be read (matches no flat).
+    kind: as read (a jumpsuit or an unreadable garment matches no flat); sleeves, hood: as
+    `attributes.defining_properties` reads them (unknown counts as none); bottom: "pants", "skirt" (any skirt),
+    None (no bottom), or "unknown" when the bottom's panels could not be read (matches no flat).
     """
-    top = attributes.top not in (None, NONE)
-    sleeves = top and any(length not in (None, "sleeveless") for length in (attributes.sleeve_length, attributes.left_sleeve_length))
-    if attributes.bottom is None:
-        bottom = "unknown"
-    elif attributes.bottom == NONE:
-        bottom = None
-    else:
-        bottom = "pants" if attributes.bottom == "pants" else "skirt"
-    return {"kind": attributes.kind, "sleeves": bool(sleeves), "hood": bool(attributes.hood), "bottom": bottom}
+    found = defining_properties(attributes)
+    bottom = found.get("bottom", "unknown")
+    return {"kind": attributes.kind, "sleeves": bool(found.get("sleeves", False)), "hood": bool(found.get("hood", False)),
+            "bottom": None if bottom == NONE else bottom}
 
 
-def recognise(generator: PatternGenerator, name: str, style: str, seed: int, steps: int, guidance: float) -> tuple[dict | None, str]:
+def recognise(generator: PatternGenerator, name: str, style: str, seed: int, steps: int, guidance: float,
+              reader_only: bool = False) -> tuple[dict | None, str]:
     """(the four properties of the pattern generated from one drawing, "ok") or (None, why it failed)."""
     sketch = preprocess_sketch(draw_flat(name, style, seed))  # (128, 128)
+    if reader_only:
+        return checked_properties(generator.sketch_reader.read(sketch).attributes), "ok"
     request = GenerationRequest(prompt=None, sketch_front=sketch, sketch_back=None, seed=seed, steps=steps, guidance=guidance)
     try:
         spec = generator.generate(request)[0]
@@ -101,14 +104,19 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=DEFAULT_STEPS)
     parser.add_argument("--guidance", type=float, default=DEFAULT_GUIDANCE)
     parser.add_argument("--threads", type=int, default=None, help="onnxruntime threads (ORT_THREADS overrides)")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--bare", action="store_true", help="the denoiser on the sketch alone: no sketch reader, no redraws")
+    mode.add_argument("--reader-only", action="store_true", help="score the sketch reader's reading, without generating")
     args = parser.parse_args()
-    generator = PatternGenerator(args.model_dir, threads=args.threads)
+    generator = PatternGenerator(args.model_dir, threads=args.threads, read_sketches=not args.bare, check_attributes=not args.bare)
+    if args.reader_only and generator.sketch_reader is None:
+        raise SystemExit("--reader-only: no sketch reader is installed")
     cases = []
     started = time.perf_counter()
     for name, expected in FLATS:
         for style in STYLE_NAMES:
             for seed in range(args.seeds):
-                found, status = recognise(generator, name, style, seed, args.steps, args.guidance)
+                found, status = recognise(generator, name, style, seed, args.steps, args.guidance, args.reader_only)
                 right = {p: found is not None and found[p] == expected[p] for p in PROPERTIES}
                 cases.append({"name": name, "style": style, "seed": seed, "found": found, "status": status, "right": right})
                 if status != "ok":
@@ -128,7 +136,8 @@ def main() -> None:
         statuses[case["status"].split(" ")[0]] += 1
     per_property = ", ".join(f"{p} {_percent(sum(c['right'][p] for c in cases), n).strip()}" for p in PROPERTIES)
     verdict = "PASS" if all_four >= TARGET * n and statuses["ok"] == n else "FAIL"
-    print(f"\nsummary: {verdict} all four right in {_percent(all_four, n).strip()} of {n} drawings ({len(FLATS)} flats x "
+    what = "the sketch reader alone" if args.reader_only else ("the bare denoiser" if args.bare else "the service's pipeline")
+    print(f"\nsummary ({what}): {verdict} all four right in {_percent(all_four, n).strip()} of {n} drawings ({len(FLATS)} flats x "
           f"{len(STYLE_NAMES)} styles x {args.seeds} seeds; target {TARGET:.0%}); {per_property}; "
           f"failed {statuses['failed']}, invalid {statuses['invalid']}, unreadable {statuses['unreadable']}; "
           f"{seconds / max(n, 1):.2f} s per drawing")

@@ -19,6 +19,8 @@ def selected_samples(args) -> list:
 def cmd_train(args) -> int:
     if args.model == "ae":
         from model_export.ae.train import TrainConfig, train
+    elif args.model == "reader":
+        from model_export.reader.train import TrainConfig, train
     else:
         from model_export.diffusion.train import TrainConfig, train
 
@@ -41,6 +43,15 @@ def cmd_dataset_build(args) -> int:
     return 0
 
 
+def cmd_dataset_reader(args) -> int:
+    from model_export.reader.data import build_reader_set
+
+    summary = build_reader_set(args.src, args.out, variants=args.variants, seed=args.seed, limit=args.limit)
+    print(f"reader set: {summary['samples']} samples x {summary['variants']} drawings ({summary['validation']} validation), "
+          f"{len(summary['skipped'])} skipped, {summary['seconds']:.1f} s = {summary['drawings_per_second']:.1f} drawings/s; into {args.out}")
+    return 0
+
+
 def cmd_evaluate_generate(args) -> int:
     from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics
     from service.inference.pipeline import PatternGenerator
@@ -51,9 +62,10 @@ def cmd_evaluate_generate(args) -> int:
         print(f"--conditions takes a comma-separated subset of {','.join(CONDITIONS)}, not {args.conditions!r}")
         return 2
     samples = selected_samples(args)
-    generator = PatternGenerator(args.model_dir)
+    generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare)
     result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
-    print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}): "
+    print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}"
+          f"{'; bare denoiser' if args.bare else ''}): "
           + format_generation_metrics(result["metrics"], result["attributes"]))
     if args.json:
         with open(args.json, "w") as handle:
@@ -64,7 +76,7 @@ def cmd_evaluate_generate(args) -> int:
 
         manifest = read_manifest(args.model_dir)
         metrics = manifest["models"][DIFFUSION].setdefault("metrics", {})
-        metrics[",".join(conditions)] = {**result["metrics"], "attributes": result["attributes"], "split": args.split,
+        metrics[",".join(conditions) + (" (bare)" if args.bare else "")] = {**result["metrics"], "attributes": result["attributes"], "split": args.split,
                                          "data": str(args.data), "steps": args.steps, "guidance": args.guidance}
         write_manifest(manifest, args.model_dir)
     return 0
@@ -76,6 +88,13 @@ def cmd_export(args) -> int:
 
         entry = export_text_encoder(args.model_dir, args.version)
         print(f"exported {entry['name']} {entry['version']}: {entry['metrics']}")
+        return 0
+    if args.model == "reader":
+        from model_export.reader.export import export_reader
+
+        entry = export_reader(args.ckpt or "runs/reader/ckpt.pt", args.model_dir, args.version)
+        print(f"exported {entry['name']} {entry['version']} ({entry['parameters']:,} parameters): parity torch vs onnx "
+              f"{entry['parity_max_abs']:.2e}; validation all four {entry['validation'].get('coarse_all_four', float('nan')):.3f}")
         return 0
     if args.model == "diffusion":
         from model_export.diffusion.export import export_diffusion
@@ -150,14 +169,14 @@ def register(commands) -> None:
     from service.inference.models import MODEL_DIR
 
     p = commands.add_parser("train", help="train a model (torch)")
-    p.add_argument("model", choices=["ae", "diffusion"])
+    p.add_argument("model", choices=["ae", "diffusion", "reader"])
     p.add_argument("--config", required=True)
     p.add_argument("--threads", type=int, default=0, help="torch threads (overrides the config)")
     p.set_defaults(run=cmd_train)
 
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")
-    p.add_argument("model", choices=["ae", "diffusion", "text"])
-    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt or runs/dit_cond/ckpt.pt)")
+    p.add_argument("model", choices=["ae", "diffusion", "text", "reader"])
+    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt or runs/reader/ckpt.pt)")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default="1.0.0")
     p.set_defaults(run=cmd_export)
@@ -174,6 +193,7 @@ def register(commands) -> None:
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--json", help="also write the metrics and failures to this file")
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
+    p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader and the redraws")
     p.set_defaults(run=cmd_evaluate)
 
     p = commands.add_parser("dataset", help="build the conditioned training set")
@@ -184,6 +204,13 @@ def register(commands) -> None:
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--limit", type=int, default=0)
     b.set_defaults(run=cmd_dataset_build)
+    r = sub.add_parser("reader", help="the sketch reader's labelled drawings of a GarmentCodeData-layout folder")
+    r.add_argument("--src", required=True)
+    r.add_argument("--out", required=True)
+    r.add_argument("--variants", type=int, default=4, help="drawings per sample")
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--limit", type=int, default=0)
+    r.set_defaults(run=cmd_dataset_reader)
 
     from model_export.engine.sample import DEFAULT_SPACE
 

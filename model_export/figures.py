@@ -154,13 +154,13 @@ DRAPE_SAMPLES = ["rand_04ANOD2PBA", "rand_023FMIGQK0", "rand_0ST16BRT1M", "rand_
 
 def drape_grid(data_dir: str | Path, out: str | Path, tile_px: int = 160) -> None:
     """For a dozen real garments: the flat-panel projection, then the drape as clean line art (front), pencil,
-    photo edge map, two random styles, and the back: each as the model sees it (after preprocess_sketch)."""
+    photo edge map, fashion flat, two random styles, and the back: each as the model sees it (after preprocess_sketch)."""
     from PIL import Image, ImageDraw
 
     from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch, random_style
     from service.pattern.spec import load_specification
 
-    columns = ["flat panels", "drape: line", "pencil", "edge map", "random", "random", "back: line"]
+    columns = ["flat panels", "drape: line", "pencil", "edge map", "fashion flat", "random", "random", "back: line"]
     label_h = 18
     sheet = Image.new("L", (tile_px * len(columns), label_h + tile_px * len(DRAPE_SAMPLES)), 255)
     draw = ImageDraw.Draw(sheet)
@@ -173,6 +173,7 @@ def drape_grid(data_dir: str | Path, out: str | Path, tile_px: int = 160) -> Non
                   draw_sketch(spec, "front", StrokeStyle(width_px=2.5)),
                   draw_sketch(spec, "front", StrokeStyle(look="pencil", width_px=2.5), rng),
                   draw_sketch(spec, "front", StrokeStyle(look="edges", width_px=1.5), rng),
+                  draw_sketch(spec, "front", StrokeStyle(look="flat", width_px=2.5, symmetric=True, seam_share=0.4), rng),
                   draw_sketch(spec, "front", random_style(rng), rng),
                   draw_sketch(spec, "front", random_style(rng), rng),
                   draw_sketch(spec, "back", StrokeStyle(width_px=2.5))]

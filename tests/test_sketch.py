@@ -110,3 +110,28 @@ def test_the_numpy_dilation_is_the_square_max_filter(size):
         theirs = np.asarray(Image.fromarray(image, "L").filter(ImageFilter.MaxFilter(size)))
         np.testing.assert_array_equal(ours, theirs)
     assert ours.shape == image.shape and (ours >= image).all()
+
+
+def test_a_symmetric_flat_is_its_own_mirror_image_and_keeps_the_silhouette_without_seams(skirt_spec):
+    from service.pattern.render import BODY_FRAME_CM
+
+    views = draped_views(skirt_spec)["front"]
+    from service.conditions.sketch import draw_outlines
+
+    flat = np.asarray(draw_outlines(views, StrokeStyle(look="flat", width_px=3, symmetric=True, seam_share=0.0)), dtype=np.float32)
+    ink = (255.0 - flat) > 128  # (H, W)
+    # The body's centre line x = 0 sits at a known column of the body frame; mirrored about it, the ink is the same.
+    x0, _, x1, y1 = BODY_FRAME_CM
+    side = max(x1 - x0, y1 - BODY_FRAME_CM[1])
+    centre_px = (0.0 - (x0 + x1) / 2) / side * ink.shape[1] + ink.shape[1] / 2
+    cols = np.nonzero(ink.any(axis=0))[0]
+    assert abs((cols.min() + cols.max() + 1) / 2 - centre_px) < 2.0
+    mirrored = np.zeros_like(ink)
+    shift = int(round(2 * centre_px)) - 1
+    for c in range(ink.shape[1]):
+        if 0 <= shift - c < ink.shape[1]:
+            mirrored[:, c] = ink[:, shift - c]
+    assert (ink & mirrored).sum() / ink.sum() > 0.9
+    # Without seams it is the outline of the garment alone: less ink than the line drawing of every panel.
+    line = (255.0 - np.asarray(draw_outlines(views, StrokeStyle(width_px=3)), dtype=np.float32)) > 128
+    assert 0.3 * line.sum() < ink.sum() < line.sum()

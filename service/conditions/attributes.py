@@ -768,3 +768,41 @@ def pattern_attributes(spec: Specification, body: BodyLengths = MEAN_BODY) -> Ga
     if fields.get("bottom") is not None:
         fields["kind"] = garment_kind(fields["top"], fields["bottom"], fields.get("top_length"))
     return GarmentAttributes(**fields)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# What a garment is, in a few words: the properties a request must not contradict
+# ---------------------------------------------------------------------------------------------------------
+
+DEFINING_PROPERTIES = ("kind", "sleeves", "hood", "strapless", "bottom")
+
+
+def defining_properties(a: GarmentAttributes) -> dict[str, Any]:
+    """The properties that say what a garment is, where the reading knows them: kind, sleeves or not, a hood or
+    not, strapless or not, and the bottom as NONE / "pants" / "skirt" (any skirt). A user who asks for a hoodie and
+    gets a dress, or draws pants and gets a skirt, got the wrong garment; a neckline or a length off by a class is
+    a lesser miss. Unknown properties are left out."""
+    out: dict[str, Any] = {}
+    if a.kind is not None:
+        out["kind"] = a.kind
+    has_top = {"top": True, "dress": True, "jumpsuit": True, "skirt": False, "pants": False}.get(a.kind) if a.top is None else a.top != NONE
+    if has_top is False:
+        out.update(sleeves=False, hood=False, strapless=False)
+    elif has_top:
+        lengths = [length for length in (a.sleeve_length, a.left_sleeve_length) if length is not None]
+        if lengths:
+            out["sleeves"] = any(length != "sleeveless" for length in lengths)
+        if a.hood is not None:
+            out["hood"] = bool(a.hood)
+        if a.strapless is not None:
+            out["strapless"] = bool(a.strapless)
+    bottom = a.bottom if a.bottom is not None else {"top": NONE, "skirt": "skirt", "pants": "pants", "jumpsuit": "pants"}.get(a.kind)
+    if bottom is not None:
+        out["bottom"] = NONE if bottom == NONE else ("pants" if bottom == "pants" else "skirt")
+    return out
+
+
+def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> list[str]:
+    """The defining properties that `requested` states and `found` states otherwise (or cannot tell)."""
+    asked, got = defining_properties(requested), defining_properties(found)
+    return [name for name in DEFINING_PROPERTIES if name in asked and got.get(name) != asked[name]]

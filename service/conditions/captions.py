@@ -489,6 +489,12 @@ def describe(attributes: GarmentAttributes, seed: int) -> str:
     return re.sub(r"\s+", " ", register(attributes, rng)).strip()
 
 
+def spec_sheet(attributes: GarmentAttributes, seed: int = 0) -> str:
+    """The spec-sheet caption of a garment ('Shirt dress. Top: loose shirt, knee length. Sleeves: short. ...'): the
+    register that states every part and length it knows, so a prompt written from a reading loses nothing."""
+    return re.sub(r"\s+", " ", _technical(attributes, random.Random(seed))).strip()
+
+
 def caption_variants(attributes: GarmentAttributes, seed: int, n: int) -> list[str]:
     """n captions of a garment, fixed by the seed: the paper's form first, then distinct paraphrases.
 

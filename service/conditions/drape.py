@@ -42,6 +42,8 @@ EASE = 1.02  # a panel never lies closer to the body than this share of its radi
 EASE_CM = 0.4  # ... plus this much
 HANG_SHARE = 0.55  # of a hanging panel's extra radius that shows in the silhouette; the rest is folds
 FOLDS_PER_TURN = {"torso": 16, "leg": 8, "arm": 7, "head": 0}
+TUBE_EASE_CM = {"head": 3.5}  # a hood stands off the head (room for the hair and the face opening)
+HOOD_BELOW_NECK_CM, HOOD_ABOVE_CROWN_CM = 2.0, 3.0  # a hood worn up reaches from the neckline to over the crown
 MAX_FOLD_DEPTH = 0.18  # fold amplitude, as a share of the radius
 PANTS_BLEND_CM = 6.0  # pants turn from the torso tube to the leg tube over this height around the crotch
 
@@ -287,7 +289,7 @@ def _profile(tube: Tube, members: list[_Placed]) -> _LayerProfile:
     # Just inside the extremes: a level through a horizontal top or hem edge would see no width there.
     levels = np.linspace(lo + 0.01, hi - 0.01, max(2, int(np.ceil((hi - lo) / LEVEL_STEP_CM)) + 1))
     width = sum(_level_widths(p.u, p.s, levels) for p in members)  # (L,) around the whole tube
-    body = tube.radius(levels) * EASE + EASE_CM
+    body = tube.radius(levels) * EASE + EASE_CM + TUBE_EASE_CM.get(tube.kind, 0.0)
     fabric = width / (2.0 * np.pi)
     wrap = np.maximum(body, fabric)
     silhouette = body + HANG_SHARE * (wrap - body)
@@ -354,8 +356,8 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
     placed: list[tuple[_Placed, _Placed | None, np.ndarray]] = []  # (on its tube, on its leg for pants, world y)
     for name, world in worlds.items():
         tube = proxy.tube_for(name, world)
-        if tube is proxy.head:  # a hood's fabric above the crown falls behind the head: at most 3 cm above it
-            world = _below_crown(world, proxy)
+        if tube is proxy.head:  # a hood is drawn worn up, around the head; a standing collar ends over the crown
+            world = _onto_head(world, proxy, hood="hood" in name)
         normal = normals[name]
         leg = None
         if name.startswith("pant_") and tube is proxy.torso:  # pants: on the torso above the crotch, on a leg below
@@ -424,12 +426,17 @@ def _hang_from_partners(spec: Specification, worlds: dict, edge_points: dict, fa
         edge_points[name] = [line + shift for line in edge_points[name]]
 
 
-def _below_crown(world: np.ndarray, proxy: BodyProxy) -> np.ndarray:
-    """A hood's points (M, 3) squeezed vertically so that its top is 3 cm above the crown."""
-    top, crown = float(world[:, 1].max()), proxy.measurements["height"] + 3.0
-    if top <= crown:
+def _onto_head(world: np.ndarray, proxy: BodyProxy, hood: bool) -> np.ndarray:
+    """A head panel's points (M, 3) scaled vertically: a hood from just below the neck line to just over the
+    crown; any other panel (a tall collar) only where it rises over the crown, down to that height.
+
+    GarmentCode's hood panel runs from the neckline over the crown and down the back (about 55 cm) and is laid
+    out flat above the shoulders; worn up, that length wraps the head, so its front view spans the head's height."""
+    top_to = proxy.measurements["height"] + HOOD_ABOVE_CROWN_CM
+    bottom, top = float(world[:, 1].min()), float(world[:, 1].max())
+    if not hood and top <= top_to:
         return world
-    bottom = float(world[:, 1].min())
+    bottom_to = proxy.heights["neck"] - HOOD_BELOW_NECK_CM if hood else bottom
     out = world.copy()
-    out[:, 1] = bottom + (world[:, 1] - bottom) * (crown - bottom) / max(top - bottom, 1e-6)
+    out[:, 1] = bottom_to + (world[:, 1] - bottom) * (top_to - bottom_to) / max(top - bottom, 1e-6)
     return out

@@ -5,8 +5,9 @@ preprocessing step.
 out), projects them orthographically onto the frontal plane (front or back view), paints them far-to-near
 so that nearer panels hide what is behind them, and strokes every outline and fold line: the result shows
 the silhouette, the visible seams and the folds. It draws in the body frame (`BODY_FRAME_CM`), the same for
-every garment, in one of three looks: clean line art, pencil strokes of varying pressure, or the edge map of
-a synthetic photo.
+every garment, in one of four looks: clean line art, pencil strokes of varying pressure, the edge map of a
+synthetic photo, or a fashion flat (the silhouette with a few of the seams, mirrored to be symmetric, as
+people draw garments).
 
 `preprocess_sketch` turns *any* image into the model's input: ink = 1 on a 0 background, cropped to the
 drawing and centred in a square. Training runs every drawing through it exactly as the service runs an
@@ -34,8 +35,8 @@ CANVAS_PX = 256  # training drawings are made at twice the input size, then prep
 SKETCH_VIEWS = ("front", "back")
 INK_FLOOR = 0.12  # ink below this (paper texture, JPEG noise) is paper
 MARGIN = 0.06  # of the square's side, around the cropped drawing
-LOOKS = ("line", "pencil", "edges")
-LOOK_WEIGHTS = (0.45, 0.35, 0.2)  # of random styles
+LOOKS = ("line", "pencil", "edges", "flat")
+LOOK_WEIGHTS = (0.35, 0.25, 0.15, 0.25)  # of random styles
 
 
 class SketchError(ValueError):
@@ -94,7 +95,7 @@ def sketch_views(spec: Specification, view: str, body: Mapping[str, float] | Non
 class StrokeStyle:
     """How a drawing is made: a clean one is the default; `random_style` draws hand-made looking ones."""
 
-    look: str = "line"  # one of LOOKS: clean line art, pencil strokes of varying pressure, an edge map of a photo
+    look: str = "line"  # one of LOOKS: clean line art, pencil strokes of varying pressure, an edge map of a photo, a flat
     width_px: float = 2.0
     jitter_cm: float = 0.0  # smooth wobble of the stroke
     rotation_deg: float = 0.0
@@ -108,6 +109,8 @@ class StrokeStyle:
     blur_px: float = 0.0
     noise: float = 0.0
     closing_px: int = 0  # morphological closing of the ink (fills tiny gaps, thickens corners)
+    seam_share: float = 1.0  # "flat": the share of panel outlines drawn inside the silhouette
+    symmetric: bool = False  # "flat": the drawing is mirrored about the body's centre line and joined
     light_on_dark: bool = False
     tint: tuple[float, float, float] = (0.0, 0.0, 0.0)  # colour of the ink, 0 = black
 
@@ -132,6 +135,8 @@ def random_style(rng: np.random.Generator) -> StrokeStyle:
         closing_px=int(rng.choice([0, 3], p=[0.9, 0.1])),
         light_on_dark=bool(rng.random() < (0.5 if look == "edges" else 0.15)),  # edge detectors draw white on black
         tint=tuple(float(v) for v in (rng.uniform(0.0, 0.5, 3) if rng.random() < 0.3 else np.zeros(3))),
+        seam_share=float(rng.uniform(0.1, 0.8)) if look == "flat" else 1.0,
+        symmetric=bool(look == "flat" and rng.random() < 0.75),
     )
 
 
@@ -234,6 +239,39 @@ def _photo_edges(panels: list[ProjectedPanel], style: StrokeStyle, rng: np.rando
     return Image.fromarray(edges, "L")
 
 
+def _mirrored(panels: list[ProjectedPanel]) -> list[ProjectedPanel]:
+    """The panels mirrored about the body's centre line (x = 0), in the same painter's order."""
+    mirror = np.array([-1.0, 1.0])
+    return [ProjectedPanel(p.outline * mirror, tuple(line * mirror for line in p.lines)) for p in panels]
+
+
+def _flat_ink(panels: list[ProjectedPanel], style: StrokeStyle, rng: np.random.Generator, canvas_px: int) -> Image.Image:
+    """A fashion flat: the garment's silhouette always, each panel's outline only with `seam_share`, fold lines
+    rarely; with `symmetric`, the drawing and its mirror image joined, as flats are drawn. People draw a
+    garment's outline and its main seams, not every dart and construction seam of the pattern."""
+    width = max(1, int(round(style.width_px)))
+    mask = Image.new("L", (canvas_px, canvas_px), 0)
+    ink = np.zeros((canvas_px, canvas_px), dtype=np.uint8)
+    draw_folds = rng.random() < 0.2
+    for side in ([panels, _mirrored(panels)] if style.symmetric else [panels]):
+        side_ink = Image.new("L", (canvas_px, canvas_px), 0)
+        draw, draw_mask = ImageDraw.Draw(side_ink), ImageDraw.Draw(mask)
+        for panel in side:
+            outline = _wobble(panel.outline, style.jitter_cm, rng) if style.jitter_cm > 0.0 else panel.outline
+            pixels = _to_pixels(outline, style, canvas_px)
+            draw_mask.polygon(pixels.ravel().tolist(), fill=255)
+            draw.polygon(pixels.ravel().tolist(), fill=0)  # a nearer panel hides the seams behind it
+            if rng.random() < style.seam_share:
+                _stroke(draw, pixels, style, rng)
+            for line in panel.lines if draw_folds else ():
+                _stroke(draw, _to_pixels(line, style, canvas_px), dataclasses.replace(style, width_px=max(1.0, style.width_px * 0.6)), rng, closed=False)
+        ink = np.maximum(ink, np.asarray(side_ink))
+    filled = np.asarray(mask)
+    eroded = 255 - max_filter(255 - filled, 2 * width + 1)  # (H, W): the silhouette shrunk by the stroke width
+    silhouette = np.where(filled > eroded, 255, 0).astype(np.uint8)
+    return Image.fromarray(np.maximum(ink, silhouette), "L")
+
+
 def draw_outlines(
     panels: list[ProjectedPanel],
     style: StrokeStyle | None = None,
@@ -247,6 +285,8 @@ def draw_outlines(
         raise ValueError(f"look must be one of {LOOKS}, not {style.look!r}")
     if style.look == "edges":
         ink = _photo_edges(panels, style, rng, canvas_px)
+    elif style.look == "flat":
+        ink = _flat_ink(panels, style, rng, canvas_px)
     else:
         ink = Image.new("L", (canvas_px, canvas_px), 0)
         draw = ImageDraw.Draw(ink)

@@ -46,7 +46,10 @@ class GenerationInputError(ValueError):
 
 
 DIFFUSION = "pattern-diffusion"
-MAX_GENERATION_ATTEMPTS = 4  # a sample whose decoded pattern stays invalid after repair is redrawn
+# A sample is redrawn (its next attempt's noise) while its decoded pattern is invalid after repair, or is not the
+# garment asked for (`attributes.contradictions`: a skirt for "pants", no hood for "a hoodie"); after the last
+# attempt the valid draw with the fewest contradictions is returned.
+MAX_GENERATION_ATTEMPTS = 6
 
 
 class GenerationFailed(RuntimeError):
@@ -121,10 +124,14 @@ def pad_tokens(features: np.ndarray, mask: np.ndarray, length: int) -> tuple[np.
 class PatternGenerator:
     """Text / sketch / body -> valid GarmentCode patterns, through the committed ONNX models."""
 
-    def __init__(self, model_dir=None, threads: int | None = None, autoencoder=None):
+    def __init__(self, model_dir=None, threads: int | None = None, autoencoder=None, read_sketches: bool = True,
+                 check_attributes: bool = True):
+        """read_sketches: a sketch without a prompt is read by the sketch reader (when installed) into a prompt;
+        check_attributes: a draw that contradicts the asked-for garment is redrawn. Both off: the bare model."""
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
-        from .models import MODEL_DIR
+        from .models import MODEL_DIR, ModelUnavailable
+        from .sketch_reader import SketchReaderRuntime
         from .text_encoder import TextEncoderRuntime
 
         model_dir = MODEL_DIR if model_dir is None else model_dir
@@ -133,10 +140,20 @@ class PatternGenerator:
         self.autoencoder = autoencoder if autoencoder is not None else PatternAutoEncoderRuntime(model_dir, threads)
         self.text_encoder = TextEncoderRuntime(model_dir, threads)
         self.sketch_size = SKETCH_SIZE
+        self.sketch_reader = None
+        if read_sketches and "sketch" in self.denoiser.conditions:
+            try:
+                self.sketch_reader = SketchReaderRuntime(model_dir, threads)
+            except ModelUnavailable:
+                pass  # sketches then condition the denoiser alone
+        self.check_attributes = check_attributes
 
     def describe(self) -> list[dict]:
         entries = []
-        for name, entry in ((DIFFUSION, self.denoiser.entry), ("pattern-autoencoder", self.autoencoder.entry), ("text-encoder", self.text_encoder.entry)):
+        parts = [(DIFFUSION, self.denoiser.entry), ("pattern-autoencoder", self.autoencoder.entry), ("text-encoder", self.text_encoder.entry)]
+        if self.sketch_reader is not None:
+            parts.append((self.sketch_reader.entry["name"], self.sketch_reader.entry))
+        for name, entry in parts:
             entries.append({
                 "name": name,
                 "version": entry["version"],
@@ -146,11 +163,28 @@ class PatternGenerator:
             })
         return entries
 
-    def condition_feeds(self, request: GenerationRequest) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    def resolve_prompt(self, request: GenerationRequest) -> tuple[str, object | None]:
+        """(the prompt the text encoder gets, the garment asked for as `GarmentAttributes` or None).
+
+        A given prompt is read by `captions.prompt_attributes`. A sketch without a prompt is read by the sketch
+        reader, and its reading written as a spec-sheet caption (a form the generator was trained on), so that the garment
+        drawn becomes a garment asked for in words the generator follows.
+        """
+        from ..conditions.captions import prompt_attributes, spec_sheet
+
+        prompt = (request.prompt or "").strip()
+        if prompt:
+            return prompt, prompt_attributes(prompt)
+        if request.sketch_front is not None and self.sketch_reader is not None:
+            attributes = self.sketch_reader.read(request.sketch_front).attributes
+            return spec_sheet(attributes), attributes
+        return "", None
+
+    def condition_feeds(self, request: GenerationRequest, prompt: str | None = None) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """The denoiser's condition inputs for one sample (batch 1): (conditional, unconditional)."""
         from ..conditions.body import complete_measurements, normalize_body
 
-        prompt = (request.prompt or "").strip()
+        prompt = self.resolve_prompt(request)[0] if prompt is None else prompt
         features, mask = self.text_encoder.encode([prompt, ""])  # (2, L, 384), (2, L)
         conditional = {"text_features": features[:1], "text_mask": mask[:1]}
         unconditional = {"text_features": features[1:], "text_mask": mask[1:]}
@@ -169,26 +203,34 @@ class PatternGenerator:
         return conditional, unconditional
 
     def generate(self, request: GenerationRequest) -> list:
-        """`num_samples` valid patterns; a sample that decodes invalid is redrawn with its next attempt."""
+        """`num_samples` valid patterns. A sample that decodes invalid, or that is not the garment asked for, is
+        redrawn with its next attempt; the valid draw with the fewest contradictions is kept."""
+        from ..conditions.attributes import BodyLengths
+        from ..conditions.body import complete_measurements
+
         check_request(request)
-        results: list = [None] * request.num_samples
-        attempts = [0] * request.num_samples
-        feeds = self.condition_feeds(request)  # the conditions are encoded once, whatever the attempts
-        for _ in range(MAX_GENERATION_ATTEMPTS):
-            pending = [i for i, r in enumerate(results) if r is None]
+        prompt, requested = self.resolve_prompt(request)
+        if not self.check_attributes:
+            requested = None
+        lengths = BodyLengths.from_measurements(complete_measurements(request.body))
+        best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
+        feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
+        for attempt in range(MAX_GENERATION_ATTEMPTS):
+            pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
             if not pending:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
-            latents = self._latents_for(feeds, request, pending, [attempts[i] for i in pending])
+            latents = self._latents_for(feeds, request, pending, [attempt] * len(pending))
             for i, latent in zip(pending, latents):
                 decoded = self.autoencoder.decode_latent(latent)
-                if decoded.valid:
-                    results[i] = decoded.specification
-                else:
-                    attempts[i] += 1
-        if any(r is None for r in results):
+                if not decoded.valid:
+                    continue
+                misses = _contradiction_count(requested, decoded.specification, lengths)
+                if best[i] is None or misses < best[i][0]:
+                    best[i] = (misses, decoded.specification)
+        if any(b is None for b in best):
             raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
-        return results
+        return [spec for _, spec in best]
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int]) -> np.ndarray:
         """Latents (n, 312, 6) on the code grid for the given sample indices and their attempt numbers."""
@@ -199,6 +241,19 @@ class PatternGenerator:
         x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, request.guidance, self.denoiser.clip_x0)
         latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 312, 6)
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
+
+
+def _contradiction_count(requested, spec, lengths) -> int:
+    """How many defining properties of the asked-for garment the pattern contradicts (0 when nothing was asked)."""
+    from ..conditions.attributes import DEFINING_PROPERTIES, contradictions, pattern_attributes
+
+    if requested is None:
+        return 0
+    try:
+        found = pattern_attributes(spec, lengths)
+    except Exception:  # noqa: BLE001 - the reading is rules over geometry; a pattern it cannot read is a miss, not a failed request
+        return len(DEFINING_PROPERTIES)
+    return len(contradictions(requested, found))
 
 
 def check_request(request: GenerationRequest) -> None:

@@ -1,0 +1,43 @@
+"""The sketch reader: five strided convolutions over the preprocessed sketch, one linear layer of all heads.
+
+    sketch (B, 1, 128, 128) -> conv stages -> (B, 192, 4, 4) -> flatten -> MLP -> logits (B, NUM_LOGITS)
+
+The flattened 4 x 4 map keeps where the ink is (a long skirt fills the square top to bottom, a top is wide),
+which a global pooling would lose. About 47 M multiply-adds per drawing: well under a millisecond on a core.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn as nn
+
+from service.conditions.sketch import SKETCH_SIZE
+from service.inference.sketch_reader import NUM_LOGITS
+
+
+@dataclass
+class ReaderConfig:
+    channels: tuple[int, ...] = (32, 64, 96, 128, 192)
+    hidden: int = 256
+    dropout: float = 0.2
+
+
+class SketchReader(nn.Module):
+    def __init__(self, cfg: ReaderConfig | None = None):
+        super().__init__()
+        self.cfg = cfg = cfg or ReaderConfig()
+        stages, c_in = [], 1
+        for k, c_out in enumerate(cfg.channels):
+            kernel = 5 if k == 0 else 3
+            stages += [nn.Conv2d(c_in, c_out, kernel, stride=2, padding=kernel // 2, bias=False), nn.BatchNorm2d(c_out), nn.GELU()]
+            c_in = c_out
+        self.features = nn.Sequential(*stages)
+        side = SKETCH_SIZE // 2 ** len(cfg.channels)  # 4
+        self.head = nn.Sequential(nn.Flatten(), nn.Dropout(cfg.dropout), nn.Linear(c_in * side * side, cfg.hidden), nn.GELU(),
+                                  nn.Dropout(cfg.dropout), nn.Linear(cfg.hidden, NUM_LOGITS))
+
+    def forward(self, sketch: torch.Tensor) -> torch.Tensor:
+        """sketch (B, 1, 128, 128), ink 1 -> logits (B, NUM_LOGITS), the heads' logits concatenated."""
+        return self.head(self.features(sketch))  # (B, 192, 4, 4) -> (B, NUM_LOGITS)

@@ -1,0 +1,190 @@
+"""Training of the sketch reader: `sewingldm train reader --config model_export/configs/reader.yaml`.
+
+Batches are drawn with weights that even out the garment groups (kind x hood x sleeves: hoods are 4% of the
+data), augmented on the fly (mirror, stroke thickness, a small shift and scale), and scored by cross-entropy
+on every head that applies. Validation reports each head's accuracy and the four properties of the
+recognition check (kind, sleeves or not, hood or not, skirt or pants) read jointly as the service reads them.
+Checkpoints are resumable; the run stops at `max_steps` or `max_minutes`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from tqdm import tqdm
+
+from model_export.data import config_from_file
+from model_export.reader.data import load_reader_set
+from model_export.reader.model import ReaderConfig, SketchReader
+from service.inference.sketch_reader import HEAD_SIZES, IGNORE, READER_HEADS, reading_from_logits
+
+HEAD_INDEX = {head: h for h, head in enumerate(READER_HEADS)}
+
+
+@dataclass
+class TrainConfig:
+    data_dirs: tuple[str, ...] = ("runs/reader_base",)
+    out_dir: str = "runs/reader"
+    batch_size: int = 64
+    learning_rate: float = 2e-3
+    min_learning_rate: float = 5e-5
+    weight_decay: float = 0.05
+    max_steps: int = 3000
+    max_minutes: float = 20.0
+    eval_interval: int = 500
+    kind_weight: float = 2.0
+    threads: int = 2
+    seed: int = 0
+    model_overrides: dict | None = None
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "TrainConfig":
+        return config_from_file(cls, path)
+
+
+def coarse_properties(kind: str | None, top: str | None, sleeve: str | None, collar: str | None, bottom: str | None) -> tuple:
+    """(kind, sleeves or not, hood or not, skirt / pants / None): what the recognition check scores."""
+    has_top = top not in (None, "none")
+    coarse_bottom = None if bottom in (None, "none") else ("pants" if bottom == "pants" else "skirt")
+    return kind, bool(has_top and sleeve not in (None, "sleeveless")), bool(has_top and collar == "hood"), coarse_bottom
+
+
+def label_properties(labels: np.ndarray) -> tuple:
+    """The coarse properties of one label row."""
+    value = {head: (READER_HEADS[head][labels[h]] if labels[h] != IGNORE else None) for head, h in HEAD_INDEX.items()}
+    return coarse_properties(value["kind"], value["top"], value["sleeve_length"], value["collar"], value["bottom"])
+
+
+def reading_properties(logits: np.ndarray) -> tuple:
+    a = reading_from_logits(logits).attributes
+    return coarse_properties(a.kind, a.top, a.sleeve_length, a.collar, a.bottom)
+
+
+def group_weights(labels: np.ndarray) -> np.ndarray:
+    """Sampling weights (N,) that give each coarse group (kind, sleeves, hood, bottom) the square root of its share."""
+    groups = [label_properties(row) for row in labels]
+    counts = Counter(groups)
+    weights = np.array([1.0 / np.sqrt(counts[g]) for g in groups])
+    return weights / weights.sum()
+
+
+def augment(batch: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+    """(B, 1, H, W) -> the same drawings mirrored half the time, thickened or thinned, shifted and scaled a little."""
+    b = batch.shape[0]
+    flip = torch.rand(b, generator=generator) < 0.5
+    batch = torch.where(flip[:, None, None, None], batch.flip(-1), batch)
+    thick = torch.rand(b, generator=generator)
+    dilated = F.max_pool2d(batch, 3, 1, 1)
+    batch = torch.where((thick < 0.25)[:, None, None, None], dilated, batch)
+    scale = 1.0 + (torch.rand(b, generator=generator) - 0.5) * 0.16  # (B,)
+    shift = (torch.rand(b, 2, generator=generator) - 0.5) * 0.1  # (B, 2)
+    theta = torch.zeros(b, 2, 3)
+    theta[:, 0, 0] = theta[:, 1, 1] = scale
+    theta[:, :, 2] = shift
+    grid = F.affine_grid(theta, list(batch.shape), align_corners=False)
+    return F.grid_sample(batch, grid, align_corners=False, padding_mode="zeros")
+
+
+def reader_loss(logits: torch.Tensor, labels: torch.Tensor, kind_weight: float) -> torch.Tensor:
+    """Sum over heads of the cross-entropy where the head applies (logits (B, NUM_LOGITS), labels (B, heads))."""
+    total, start = logits.new_zeros(()), 0
+    for h, size in enumerate(HEAD_SIZES):
+        target = labels[:, h]
+        if (target != IGNORE).any():
+            weight = kind_weight if h == HEAD_INDEX["kind"] else 1.0
+            total = total + weight * F.cross_entropy(logits[:, start:start + size], target, ignore_index=IGNORE)
+        start += size
+    return total
+
+
+@torch.no_grad()
+def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarray, batch: int = 256) -> dict:
+    """Accuracy per head (where it applies) and of the four coarse properties, on (N, 128, 128) uint8 drawings."""
+    model.eval()
+    logits = np.concatenate([model(torch.from_numpy(sketches[i:i + batch]).float()[:, None] / 255.0).numpy()
+                             for i in range(0, len(sketches), batch)])
+    metrics, start = {}, 0
+    for h, (head, size) in enumerate(zip(READER_HEADS, HEAD_SIZES)):
+        applies = labels[:, h] != IGNORE
+        predicted = logits[:, start:start + size].argmax(1)
+        metrics[head] = float((predicted[applies] == labels[applies, h]).mean()) if applies.any() else float("nan")
+        start += size
+    coarse = np.array([[a == b for a, b in zip(reading_properties(z), label_properties(y))] for z, y in zip(logits, labels)])
+    for k, name in enumerate(("coarse_kind", "coarse_sleeves", "coarse_hood", "coarse_bottom")):
+        metrics[name] = float(coarse[:, k].mean())
+    metrics["coarse_all_four"] = float(coarse.all(axis=1).mean())
+    model.train()
+    return metrics
+
+
+def _data(cfg: TrainConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    parts = [load_reader_set(d) for d in cfg.data_dirs]
+    variants = min(p["sketches"].shape[1] for p in parts)
+    sketches = np.concatenate([p["sketches"][:, :variants] for p in parts])  # (N, K, 128, 128)
+    return sketches, np.concatenate([p["labels"] for p in parts]), np.concatenate([p["validation"] for p in parts])
+
+
+def train(cfg: TrainConfig) -> dict:
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(cfg.threads)
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    sketches, labels, validation = _data(cfg)
+    train_idx, val_idx = np.nonzero(~validation)[0], np.nonzero(validation)[0]
+    weights = group_weights(labels[train_idx])
+    model_cfg = ReaderConfig(**(cfg.model_overrides or {}))
+    model = SketchReader(model_cfg)
+    optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    ckpt_path = out / "ckpt.pt"
+    step, elapsed, history = 0, 0.0, []
+    if ckpt_path.exists():
+        ckpt = torch.load(ckpt_path, map_location="cpu", weights_only=False)
+        model.load_state_dict(ckpt["model"])
+        optimizer.load_state_dict(ckpt["optimizer"])
+        step, elapsed, history = ckpt["step"], ckpt["elapsed"], ckpt["history"]
+    rng = np.random.default_rng(cfg.seed + step)
+    generator = torch.Generator().manual_seed(cfg.seed + step)
+    val_sketches = sketches[val_idx].reshape(-1, *sketches.shape[2:])  # every variant of the validation samples
+    val_labels = np.repeat(labels[val_idx], sketches.shape[1], axis=0)
+
+    def save() -> None:
+        torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(), "step": step, "elapsed": elapsed,
+                    "history": history, "model_config": asdict(model_cfg), "train_config": asdict(cfg)}, ckpt_path)
+
+    started = time.perf_counter() - elapsed * 60.0
+    bar = tqdm(total=cfg.max_steps, initial=step, desc="train reader", unit="step")
+    loss_sum, loss_n = 0.0, 0
+    while step < cfg.max_steps and (time.perf_counter() - started) / 60.0 < cfg.max_minutes:
+        lr = cfg.min_learning_rate + 0.5 * (cfg.learning_rate - cfg.min_learning_rate) * (1 + np.cos(np.pi * step / cfg.max_steps))
+        for group in optimizer.param_groups:
+            group["lr"] = lr
+        rows = train_idx[rng.choice(len(train_idx), cfg.batch_size, p=weights)]
+        variant = rng.integers(sketches.shape[1], size=cfg.batch_size)
+        batch = torch.from_numpy(sketches[rows, variant]).float()[:, None] / 255.0  # (B, 1, 128, 128)
+        loss = reader_loss(model(augment(batch, generator)), torch.from_numpy(labels[rows]), cfg.kind_weight)
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+        step += 1
+        loss_sum, loss_n = loss_sum + float(loss), loss_n + 1
+        bar.update(1)
+        if step % cfg.eval_interval == 0 or step == cfg.max_steps:
+            elapsed = (time.perf_counter() - started) / 60.0
+            metrics = evaluate_reader(model, val_sketches, val_labels)
+            history.append({"step": step, "minutes": round(elapsed, 2), "train_loss": loss_sum / loss_n, **metrics})
+            bar.set_postfix(loss=f"{loss_sum / loss_n:.3f}", val4=f"{metrics['coarse_all_four']:.3f}")
+            loss_sum, loss_n = 0.0, 0
+            save()
+    bar.close()
+    elapsed = (time.perf_counter() - started) / 60.0
+    save()
+    last = history[-1] if history else {}
+    print(f"train reader: step {step}, {elapsed:.1f} min; validation ({len(val_sketches)} drawings): "
+          + ", ".join(f"{k} {v:.3f}" for k, v in last.items() if k not in ("step", "minutes")))
+    return {"step": step, "minutes": elapsed, "metrics": last, "stopped": step < cfg.max_steps}

@@ -1,0 +1,59 @@
+"""The generation pipeline on the committed models: redraws of the wrong garment, and sketches read into prompts."""
+
+import json
+
+import numpy as np
+import pytest
+
+from service.conditions.attributes import contradictions, pattern_attributes
+from service.conditions.captions import prompt_attributes
+from service.inference.models import MODEL_DIR, ModelUnavailable
+from service.inference.pipeline import GenerationRequest, PatternGenerator
+from service.pattern.spec import parse_specification, specification_to_dict
+
+
+@pytest.fixture(scope="module")
+def generators():
+    try:
+        return PatternGenerator(threads=1), PatternGenerator(threads=1, read_sketches=False, check_attributes=False)
+    except ModelUnavailable as error:
+        pytest.skip(f"the generator is not installed: {error}")
+
+
+def spec_bytes(spec) -> str:
+    return json.dumps(specification_to_dict(spec), sort_keys=True)
+
+
+def test_a_draw_that_is_not_the_garment_asked_for_is_redrawn(generators):
+    checked, bare = generators
+    prompt = "A loose hip-length shirt with long sleeves and a hood"
+    asked = prompt_attributes(prompt)
+    assert asked.hood is True
+    misses = {"checked": [], "bare": []}
+    for seed in range(4):
+        for name, generator in (("checked", checked), ("bare", bare)):
+            spec = generator.generate(GenerationRequest(prompt=prompt, seed=seed, steps=6))[0]
+            misses[name].append(contradictions(asked, pattern_attributes(spec)))
+        if not misses["bare"][-1]:  # a first draw that is right is kept: the same pattern either way
+            a = checked.generate(GenerationRequest(prompt=prompt, seed=seed, steps=6))[0]
+            b = bare.generate(GenerationRequest(prompt=prompt, seed=seed, steps=6))[0]
+            assert spec_bytes(a) == spec_bytes(b)
+    assert any(misses["bare"]), "the model alone got every draw right: this prompt no longer tests the redraw"
+    assert sum(map(len, misses["checked"])) < sum(map(len, misses["bare"]))
+
+
+def test_a_sketch_without_a_prompt_is_read_into_a_prompt(generators):
+    checked, bare = generators
+    if checked.sketch_reader is None:
+        pytest.skip("no sketch reader is installed")
+    from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch
+    from conftest import make_skirt_document
+
+    sketch = preprocess_sketch(draw_sketch(parse_specification(make_skirt_document()), "front", StrokeStyle(width_px=3)))
+    prompt, asked = checked.resolve_prompt(GenerationRequest(sketch_front=sketch))
+    assert prompt and asked is not None and asked.kind is not None
+    assert bare.resolve_prompt(GenerationRequest(sketch_front=sketch)) == ("", None)
+    spec = checked.generate(GenerationRequest(sketch_front=sketch, seed=1, steps=6))[0]
+    assert pattern_attributes(spec).kind is not None
+    assert (MODEL_DIR / checked.sketch_reader.entry["files"]["reader"]["path"]).exists()
+    assert np.isfinite(checked.sketch_reader.logits(sketch[None])).all()

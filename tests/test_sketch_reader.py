@@ -1,0 +1,131 @@
+"""The sketch reader: its labels and readings, the prompt written from a reading, training, export and parity."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from service.conditions.attributes import NONE, GarmentAttributes, contradictions, defining_properties
+from service.conditions.captions import prompt_attributes, spec_sheet
+from service.inference.sketch_reader import (
+    HEAD_SIZES, IGNORE, NUM_LOGITS, READER_HEADS, reader_labels, reading_from_logits, split_logits,
+)
+
+GARMENTS = {
+    "hoodie": GarmentAttributes(kind="top", top="shirt", bottom=NONE, sleeve_length="long", left_sleeve_length="long",
+                                collar="hood", hood=True, top_length="hip length", strapless=False, left_strapless=False),
+    "tank top": GarmentAttributes(kind="top", top="fitted shirt", bottom=NONE, sleeve_length="sleeveless", left_sleeve_length="sleeveless",
+                                  collar=NONE, hood=False, top_length="waist length", strapless=False, left_strapless=False),
+    "strapless dress": GarmentAttributes(kind="dress", top="fitted shirt", bottom="circle skirt", sleeve_length="sleeveless",
+                                         left_sleeve_length="sleeveless", collar=NONE, hood=False, top_length="waist length",
+                                         strapless=True, left_strapless=True, bottom_length="knee length"),
+    "shirt dress": GarmentAttributes(kind="dress", top="shirt", bottom=NONE, sleeve_length="short", left_sleeve_length="short",
+                                     collar="lapel", hood=False, top_length="knee length", strapless=False, left_strapless=False),
+    "pencil skirt": GarmentAttributes(kind="skirt", top=NONE, bottom="pencil skirt", bottom_length="knee length"),
+    "shorts": GarmentAttributes(kind="pants", top=NONE, bottom="pants", bottom_length="short"),
+    "jumpsuit": GarmentAttributes(kind="jumpsuit", top="shirt", bottom="pants", sleeve_length="short", left_sleeve_length="short",
+                                  collar=NONE, hood=False, top_length="waist length", strapless=False, left_strapless=False,
+                                  bottom_length="ankle length"),
+}
+
+
+def one_hot_logits(labels: np.ndarray) -> np.ndarray:
+    logits = np.zeros(NUM_LOGITS)
+    for (head, classes), label in zip(split_logits(np.arange(NUM_LOGITS)).items(), labels):
+        if label != IGNORE:
+            logits[classes[label]] = 10.0
+    return logits
+
+
+def test_heads_cover_the_logits():
+    assert sum(HEAD_SIZES) == NUM_LOGITS and list(split_logits(np.zeros(NUM_LOGITS))) == list(READER_HEADS)
+
+
+@pytest.mark.parametrize("name", GARMENTS)
+def test_labels_read_back_as_the_same_garment(name):
+    attributes = GARMENTS[name]
+    labels = reader_labels(dataclasses.asdict(attributes))
+    reading = reading_from_logits(one_hot_logits(labels)).attributes
+    assert defining_properties(reading) == defining_properties(attributes)
+    assert {k: v for k, v in reading.known().items() if k in attributes.known()} == {
+        k: v for k, v in attributes.known().items() if k in reading.known()}
+
+
+def test_labels_that_do_not_apply_are_ignored():
+    labels = dict(zip(READER_HEADS, reader_labels(dataclasses.asdict(GARMENTS["pencil skirt"]))))
+    assert labels["sleeve_length"] == labels["top_length"] == labels["strapless"] == IGNORE
+    assert labels["kind"] != IGNORE and labels["bottom_length"] != IGNORE
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_any_output_reads_as_a_garment_whose_caption_asks_for_it(seed):
+    """Random logits: the reading is consistent (a top has no bottom, a skirt no sleeves), and the prompt written
+    from it is read by the prompt reader as the same garment, so the redraw check enforces what was seen."""
+    reading = reading_from_logits(np.random.default_rng(seed).normal(0, 3, NUM_LOGITS)).attributes
+    props = defining_properties(reading)
+    if reading.kind in ("skirt", "pants"):
+        assert not props["sleeves"] and not props["hood"] and props["bottom"] == reading.kind
+    if reading.kind == "top":
+        assert props["bottom"] == NONE
+    if reading.strapless:
+        assert not props["sleeves"] and not props["hood"]
+    caption = spec_sheet(reading)
+    assert contradictions(prompt_attributes(caption), reading) == [], caption
+
+
+def test_contradictions_name_what_differs():
+    asked = prompt_attributes("a hoodie with long sleeves")
+    assert contradictions(asked, GARMENTS["hoodie"]) == []
+    assert contradictions(asked, dataclasses.replace(GARMENTS["hoodie"], hood=False, collar=NONE)) == ["hood"]
+    assert set(contradictions(asked, GARMENTS["pencil skirt"])) == {"kind", "sleeves", "hood", "bottom"}
+
+
+@pytest.fixture(scope="module")
+def small_reader_set(tmp_path_factory):
+    """Labelled drawings of ten real samples (read in place, written to a temporary folder)."""
+    import shutil
+
+    from conftest import GARMENTCODEDATA
+
+    if not GARMENTCODEDATA.is_dir():
+        pytest.skip("the real GarmentCodeData samples (../shared/data/garmentcodedata) are not on this machine")
+    pytest.importorskip("torch")
+    from model_export.reader.data import build_reader_set
+
+    src = tmp_path_factory.mktemp("src")
+    for folder in sorted(p for p in GARMENTCODEDATA.iterdir() if p.is_dir())[:10]:
+        shutil.copytree(folder, src / folder.name)
+    out = tmp_path_factory.mktemp("reader_set")
+    summary = build_reader_set(src, out, variants=2, seed=0)
+    return src, out, summary
+
+
+def test_the_reader_set_is_labelled_drawings_and_deterministic(small_reader_set, tmp_path):
+    from model_export.reader.data import build_reader_set, load_reader_set
+
+    src, out, summary = small_reader_set
+    data = load_reader_set(out)
+    assert summary["samples"] == 10 and data["sketches"].shape == (10, 3, 128, 128) and data["sketches"].dtype == np.uint8
+    assert data["labels"].shape == (10, len(READER_HEADS)) and (data["labels"][:, 0] != IGNORE).all()  # every kind known
+    assert (data["sketches"].reshape(30, -1).max(axis=1) > 0).all()
+    build_reader_set(src, tmp_path, variants=2, seed=0)
+    np.testing.assert_array_equal(load_reader_set(tmp_path)["sketches"], data["sketches"])
+
+
+def test_reader_training_resumes_and_exports_an_onnx_reader_that_matches_torch(small_reader_set, tmp_path):
+    from model_export.reader.export import export_reader
+    from model_export.reader.train import TrainConfig, train
+    from service.inference.sketch_reader import SKETCH_READER, SketchReaderRuntime
+
+    _, out, _ = small_reader_set
+    cfg = TrainConfig(data_dirs=(str(out),), out_dir=str(tmp_path / "run"), batch_size=4, max_steps=3, eval_interval=2, threads=1,
+                      model_overrides={"channels": (4, 4, 8, 8, 8), "hidden": 16})
+    first = train(cfg)
+    assert first["step"] == 3 and 0.0 <= first["metrics"]["coarse_all_four"] <= 1.0
+    cfg.max_steps = 5
+    assert train(cfg)["step"] == 5  # resumed from the checkpoint at step 3
+    (tmp_path / "models").mkdir()
+    entry = export_reader(tmp_path / "run" / "ckpt.pt", tmp_path / "models")
+    assert entry["name"] == SKETCH_READER and entry["parity_max_abs"] < 1e-4
+    reading = SketchReaderRuntime(tmp_path / "models").read(np.zeros((128, 128), np.float32))
+    assert reading.attributes.kind is not None and set(reading.confidence) == set(READER_HEADS)
