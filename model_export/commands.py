@@ -92,9 +92,10 @@ def cmd_export(args) -> int:
     if args.model == "reader":
         from model_export.reader.export import export_reader
 
-        entry = export_reader(args.ckpt or "runs/reader/ckpt.pt", args.model_dir, args.version)
-        print(f"exported {entry['name']} {entry['version']} ({entry['parameters']:,} parameters): parity torch vs onnx "
-              f"{entry['parity_max_abs']:.2e}; validation all four {entry['validation'].get('coarse_all_four', float('nan')):.3f}")
+        entry = export_reader((args.ckpt or "runs/reader/ckpt.pt").split(","), args.model_dir, args.version)
+        validation = ", ".join(f"{m['validation'].get('coarse_all_four', float('nan')):.3f}" for m in entry["training"])
+        print(f"exported {entry['name']} {entry['version']} ({entry['members']} member(s), {entry['parameters']:,} parameters): "
+              f"parity torch vs onnx {entry['parity_max_abs']:.2e}; validation all four of each member {validation}")
         return 0
     if args.model == "diffusion":
         from model_export.diffusion.export import export_diffusion
@@ -176,7 +177,8 @@ def register(commands) -> None:
 
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")
     p.add_argument("model", choices=["ae", "diffusion", "text", "reader"])
-    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt or runs/reader/ckpt.pt)")
+    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt or runs/reader/ckpt.pt; "
+                                               "reader: several, comma-separated, export as one ensemble)")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default="1.0.0")
     p.set_defaults(run=cmd_export)

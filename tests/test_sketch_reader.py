@@ -125,7 +125,16 @@ def test_reader_training_resumes_and_exports_an_onnx_reader_that_matches_torch(s
     cfg.max_steps = 5
     assert train(cfg)["step"] == 5  # resumed from the checkpoint at step 3
     (tmp_path / "models").mkdir()
-    entry = export_reader(tmp_path / "run" / "ckpt.pt", tmp_path / "models")
-    assert entry["name"] == SKETCH_READER and entry["parity_max_abs"] < 1e-4
-    reading = SketchReaderRuntime(tmp_path / "models").read(np.zeros((128, 128), np.float32))
+    entry = export_reader([tmp_path / "run" / "ckpt.pt"], tmp_path / "models")
+    assert entry["name"] == SKETCH_READER and entry["parity_max_abs"] < 1e-4 and entry["members"] == 1
+    sketches = (np.random.default_rng(0).random((4, 128, 128)) > 0.9).astype(np.float32)
+    single = SketchReaderRuntime(tmp_path / "models")
+    reading = single.read(sketches[0])
     assert reading.attributes.kind is not None and set(reading.confidence) == set(READER_HEADS)
+    # An ensemble of a reader with itself reads as the reader does (the mean of equal log-probabilities).
+    (tmp_path / "pair").mkdir()
+    pair = export_reader([tmp_path / "run" / "ckpt.pt"] * 2, tmp_path / "pair")
+    assert pair["members"] == 2 and pair["parity_max_abs"] < 1e-4
+    doubled = SketchReaderRuntime(tmp_path / "pair")
+    for sketch in sketches:
+        assert doubled.read(sketch).attributes == single.read(sketch).attributes

@@ -1,7 +1,7 @@
 """The sketch reader's training set: `sewingldm reader build --src DIR --out DIR [--variants K]`.
 
 Every sample of a GarmentCodeData-layout folder is draped on its own body, its arms posed at a random angle
-(people draw sleeves anywhere from hanging to held out), and drawn from the front K times in random styles, half
+of 20-75 degrees below the horizontal (people draw sleeves anywhere from held out to hanging), and drawn from the front K times in random styles, half
 of them forced to the fashion-flat look (`sketch.StrokeStyle.look == "flat"`), the closest to what people draw.
 One more drawing shows the panels as GarmentCode lays them out flat around the body (`projected_views`): there
 trouser legs hang straight side by side and sleeves stand out from the shoulders, as in fashion flats.
@@ -25,7 +25,7 @@ from tqdm import tqdm
 from model_export.data import find_samples, is_validation_id
 from model_export.dataset import sample_body, sample_design, sample_rng
 from service.conditions.attributes import design_attributes
-from service.conditions.body import MEASUREMENTS
+from service.conditions.drape import BodyProxy
 from service.conditions.sketch import (
     SKETCH_SIZE, SketchError, draped_views, draw_outlines, preprocess_sketch, projected_views, random_style,
 )
@@ -34,23 +34,23 @@ from service.pattern.spec import SpecificationError
 
 READER_SET = "reader_set.npz"
 FLAT_SHARE = 0.5  # of the drawings forced to the fashion-flat look
+ARM_POSE_DEG = (20.0, 75.0)  # the arms' angle below the horizontal in a drawing: held out (flats) to hanging
 STYLE_TRIES = 5  # a style can be too faint to leave any ink (thin, light, blurred); another is drawn
 
 
 def reader_drawings(sample, seed: int, variants: int) -> np.ndarray:
     """K front drawings of one sample as worn and one of its panels laid flat, (K + 1, 128, 128) uint8 (ink 255)."""
     rng = sample_rng(sample.sample_id, seed, "reader")
-    body = sample_body(sample)
-    pose = MEASUREMENTS["arm_pose_angle"]
-    body["arm_pose_angle"] = float(rng.uniform(pose.low, pose.high))
+    proxy = BodyProxy(sample_body(sample), arm_pose_deg=float(rng.uniform(*ARM_POSE_DEG)))
     spec = sample.load_pattern()
-    views = [draped_views(spec, body)["front"]] * variants + [projected_views(spec)["front"]]
+    views = [draped_views(spec, proxy=proxy)["front"]] * variants + [projected_views(spec)["front"]]
     out = np.zeros((len(views), SKETCH_SIZE, SKETCH_SIZE), dtype=np.uint8)
     for k, front in enumerate(views):
         for attempt in range(STYLE_TRIES):
             style = random_style(rng)
             if rng.random() < FLAT_SHARE and style.look != "flat":
-                style = dataclasses.replace(style, look="flat", seam_share=float(rng.uniform(0.1, 0.8)), symmetric=bool(rng.random() < 0.75))
+                style = dataclasses.replace(style, look="flat", seam_share=float(rng.uniform(0.1, 0.8)), symmetric=bool(rng.random() < 0.75),
+                                            details=bool(rng.random() < 0.6))
             try:
                 out[k] = np.round(preprocess_sketch(draw_outlines(front, style, rng)) * 255.0).astype(np.uint8)
                 break

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from model_export.reader.model import ReaderConfig, SketchReader
+from model_export.reader.model import ReaderConfig, ReaderEnsemble, SketchReader
 from service.conditions.sketch import SKETCH_SIZE
 from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
 from service.inference.sketch_reader import HEAD_SIZES, READER_HEADS, SKETCH_READER, reading_from_logits
@@ -29,14 +29,14 @@ def load_reader(path: str | Path) -> tuple[SketchReader, dict]:
     return model.eval(), ckpt
 
 
-def export_onnx(model: SketchReader, path: str | Path) -> None:
+def export_onnx(model: torch.nn.Module, path: str | Path) -> None:
     example = torch.rand(2, 1, SKETCH_SIZE, SKETCH_SIZE)
     with torch.no_grad():
         torch.onnx.export(model, (example,), str(path), input_names=["sketch"], output_names=["logits"],
                           dynamic_axes={"sketch": {0: "batch"}, "logits": {0: "batch"}}, opset_version=17, dynamo=False)
 
 
-def reader_parity(model: SketchReader, path: str | Path, drawings: int = 16, seed: int = 0) -> tuple[float, bool]:
+def reader_parity(model: torch.nn.Module, path: str | Path, drawings: int = 16, seed: int = 0) -> tuple[float, bool]:
     """(max |torch - onnx| of the logits, whether every reading is the same) on random sparse drawings."""
     import onnxruntime as ort
 
@@ -48,14 +48,16 @@ def reader_parity(model: SketchReader, path: str | Path, drawings: int = 16, see
     return float(np.abs(expected - got).max()), same
 
 
-def export_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", metrics: dict | None = None) -> dict:
-    model, ckpt = load_reader(ckpt_path)
+def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", metrics: dict | None = None) -> dict:
+    """One checkpoint, or several exported as one ensemble (`ReaderEnsemble`), with its manifest entry."""
+    loaded = [load_reader(p) for p in ckpt_paths]
+    model = loaded[0][0] if len(loaded) == 1 else ReaderEnsemble([m for m, _ in loaded]).eval()
+    ckpt = loaded[0][1]
     path = Path(model_dir) / READER_FILE
     export_onnx(model, path)
     parity, same = reader_parity(model, path)
     if parity > 1e-4 or not same:
         raise RuntimeError(f"the ONNX reader disagrees with torch: max |d logits| {parity:.2e}, same readings {same}")
-    train_cfg = ckpt["train_config"]
     entry = {
         "name": SKETCH_READER,
         "version": version,
@@ -66,9 +68,11 @@ def export_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, vers
         "head_sizes": list(HEAD_SIZES),
         "model_config": ckpt["model_config"],
         "parameters": sum(p.numel() for p in model.parameters()),
-        "training": {"step": ckpt["step"], "minutes": round(ckpt["elapsed"], 1), "data_dirs": list(train_cfg["data_dirs"]),
-                     "batch_size": train_cfg["batch_size"], "learning_rate": train_cfg["learning_rate"]},
-        "validation": ckpt["history"][-1] if ckpt["history"] else {},
+        "members": len(loaded),
+        "training": [{"step": c["step"], "minutes": round(c["elapsed"], 1), "seed": c["train_config"]["seed"],
+                      "data_dirs": list(c["train_config"]["data_dirs"]), "batch_size": c["train_config"]["batch_size"],
+                      "learning_rate": c["train_config"]["learning_rate"],
+                      "validation": c["history"][-1] if c["history"] else {}} for _, c in loaded],
         "parity_max_abs": parity,
         "metrics": metrics or {},
     }

@@ -14,7 +14,7 @@ import torch
 import torch.nn as nn
 
 from service.conditions.sketch import SKETCH_SIZE
-from service.inference.sketch_reader import NUM_LOGITS
+from service.inference.sketch_reader import HEAD_SIZES, NUM_LOGITS
 
 
 @dataclass
@@ -41,3 +41,18 @@ class SketchReader(nn.Module):
     def forward(self, sketch: torch.Tensor) -> torch.Tensor:
         """sketch (B, 1, 128, 128), ink 1 -> logits (B, NUM_LOGITS), the heads' logits concatenated."""
         return self.head(self.features(sketch))  # (B, 192, 4, 4) -> (B, NUM_LOGITS)
+
+
+class ReaderEnsemble(nn.Module):
+    """Several readers as one: the mean of their log-probabilities, head by head (the readings of a reader vary
+    between training seeds on drawings unlike its training data; their average varies less)."""
+
+    def __init__(self, readers: list[SketchReader]):
+        super().__init__()
+        self.readers = nn.ModuleList(readers)
+
+    def forward(self, sketch: torch.Tensor) -> torch.Tensor:
+        """sketch (B, 1, 128, 128) -> (B, NUM_LOGITS) of mean per-head log-probabilities."""
+        members = torch.stack([torch.cat([part.log_softmax(-1) for part in r(sketch).split(HEAD_SIZES, dim=-1)], dim=-1)
+                               for r in self.readers])  # (K, B, NUM_LOGITS)
+        return members.mean(0)

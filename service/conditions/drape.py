@@ -26,6 +26,7 @@ About 220 garments per CPU second (benchmarks/drape_speed.py).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -42,7 +43,7 @@ EASE = 1.02  # a panel never lies closer to the body than this share of its radi
 EASE_CM = 0.4  # ... plus this much
 HANG_SHARE = 0.55  # of a hanging panel's extra radius that shows in the silhouette; the rest is folds
 FOLDS_PER_TURN = {"torso": 16, "leg": 8, "arm": 7, "head": 0}
-TUBE_EASE_CM = {"head": 3.5}  # a hood stands off the head (room for the hair and the face opening)
+TUBE_EASE = {"head": 1.35}  # a hood stands off the head (room for the hair and the face opening)
 HOOD_BELOW_NECK_CM, HOOD_ABOVE_CROWN_CM = 2.0, 3.0  # a hood worn up reaches from the neckline to over the crown
 MAX_FOLD_DEPTH = 0.18  # fold amplitude, as a share of the radius
 PANTS_BLEND_CM = 6.0  # pants turn from the torso tube to the leg tube over this height around the crotch
@@ -102,7 +103,9 @@ def _ellipse_half_width(circumference: float, ratio: float) -> float:
 class BodyProxy:
     """The tubes of one body, from its measurements (any subset; the rest completed as `complete_measurements`)."""
 
-    def __init__(self, measurements: Mapping[str, float] | None = None):
+    def __init__(self, measurements: Mapping[str, float] | None = None, arm_pose_deg: float | None = None):
+        """arm_pose_deg: the arms' angle below the horizontal, if not the body's `arm_pose_angle` (a drawing may
+        show the arms anywhere from held out to hanging, beyond the range of a body measurement)."""
         m = complete_measurements(dict(measurements or {}))
         self.measurements = m
         neck = m["height"] - m["head_l"]
@@ -143,7 +146,7 @@ class BodyProxy:
             for sign in (-1.0, 1.0)
         }
         # Arms: from the shoulder joint, down and out at the arm pose angle; the side direction points up-out.
-        pose = np.deg2rad(m["arm_pose_angle"])
+        pose = np.deg2rad(m["arm_pose_angle"] if arm_pose_deg is None else arm_pose_deg)
         upper_r = max(m["wrist"] / (2 * np.pi) * 1.75, 3.0)
         arm_depths = np.array([0.0, 0.5 * m["arm_length"], m["arm_length"], m["arm_length"] + 18.0])
         arm_r = np.array([upper_r * 1.15, upper_r, m["wrist"] / (2 * np.pi), m["wrist"] / (2 * np.pi)])
@@ -153,11 +156,13 @@ class BodyProxy:
             side = np.array([sign * np.sin(pose), np.cos(pose), 0.0])
             origin = np.array([sign * (m["shoulder_w"] / 2 - 1.0), shoulder - 4.0, -1.5])
             self.arms[sign] = Tube("arm", origin, axis, front_z, side, arm_depths, arm_r, arm_r * 0.95, np.zeros(4))
-        # The head: a short vertical tube from the neck to the crown.
-        head_top = m["height"]
-        head_depths = np.array([0.0, 0.35 * m["head_l"], m["head_l"] + 4.0])
-        self.head = Tube("head", np.array([0.0, head_top, 0.0]), -up, front_z, side_x, head_depths,
-                         np.array([6.5, 8.0, 6.5]), np.array([8.0, 10.0, 7.0]), np.array([-1.0, -1.0, -2.0]))
+        # The head: a dome over the crown, widest at the temples, narrowing to the neck; it starts a little above
+        # the crown, where a hood worn up closes over it.
+        above = HOOD_ABOVE_CROWN_CM + 1.0
+        head_depths = above + np.array([-above, 0.0, 0.12 * m["head_l"], 0.35 * m["head_l"], m["head_l"] + 4.0])
+        self.head = Tube("head", np.array([0.0, m["height"] + above, 0.0]), -up, front_z, side_x, head_depths,
+                         np.array([0.5, 4.5, 7.0, 8.0, 6.5]), np.array([0.6, 5.5, 8.5, 10.0, 7.0]),
+                         np.array([-1.0, -1.0, -1.0, -1.0, -2.0]))
 
     def tube_for(self, name: str, world: np.ndarray) -> Tube:
         """The tube a placed panel (world outline (M, 3)) hangs on: by its name where that says, else by where it is."""
@@ -289,7 +294,7 @@ def _profile(tube: Tube, members: list[_Placed]) -> _LayerProfile:
     # Just inside the extremes: a level through a horizontal top or hem edge would see no width there.
     levels = np.linspace(lo + 0.01, hi - 0.01, max(2, int(np.ceil((hi - lo) / LEVEL_STEP_CM)) + 1))
     width = sum(_level_widths(p.u, p.s, levels) for p in members)  # (L,) around the whole tube
-    body = tube.radius(levels) * EASE + EASE_CM + TUBE_EASE_CM.get(tube.kind, 0.0)
+    body = tube.radius(levels) * EASE * TUBE_EASE.get(tube.kind, 1.0) + EASE_CM
     fabric = width / (2.0 * np.pi)
     wrap = np.maximum(body, fabric)
     silhouette = body + HANG_SHARE * (wrap - body)
@@ -360,9 +365,11 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
             world = _onto_head(world, proxy, hood="hood" in name)
         normal = normals[name]
         leg = None
+        on_tube = _placed(name, tube, world, normal)
         if name.startswith("pant_") and tube is proxy.torso:  # pants: on the torso above the crotch, on a leg below
             leg = _placed(name, proxy.legs[1.0 if world[:, 0].mean() >= 0 else -1.0], world, normal)
-        placed.append((_placed(name, tube, world, normal), leg, world[:, 1]))
+            on_tube = _waist_at_centre_seam(on_tube)
+        placed.append((on_tube, leg, world[:, 1]))
     layers: dict[tuple[str, int], list[_Placed]] = {}
     for p, leg, _ in placed:
         layers.setdefault(p.layer, []).append(p)
@@ -381,6 +388,17 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
         lines = _fold_lines(folded, profiles[folded.layer]) if folds else []
         out.append(DrapedPanel(p.name, draped, lines))
     return out
+
+
+def _waist_at_centre_seam(p: _Placed) -> _Placed:
+    """A trouser panel on the torso moved around it so that its waist's inner corner lies on the centre line.
+
+    GarmentCode lays the front and back trouser panels out flat beside each other with their crotch points at
+    the middle, so their waist corners stand apart by the crotch extensions; worn, the centre seams meet at the
+    waist and the crotch extension passes between the legs."""
+    top = p.u[p.s <= p.s.min() + 1.0]  # (k,) the waist edge's lateral positions
+    inner = float(top[np.argmin(np.abs(top))])
+    return dataclasses.replace(p, u=p.u - inner)
 
 
 def _is_bottom(name: str) -> bool:

@@ -111,6 +111,7 @@ class StrokeStyle:
     closing_px: int = 0  # morphological closing of the ink (fills tiny gaps, thickens corners)
     seam_share: float = 1.0  # "flat": the share of panel outlines drawn inside the silhouette
     symmetric: bool = False  # "flat": the drawing is mirrored about the body's centre line and joined
+    details: bool = False  # "flat": what people add to a flat: hem and neckline bands, pockets, buttons
     light_on_dark: bool = False
     tint: tuple[float, float, float] = (0.0, 0.0, 0.0)  # colour of the ink, 0 = black
 
@@ -137,6 +138,7 @@ def random_style(rng: np.random.Generator) -> StrokeStyle:
         tint=tuple(float(v) for v in (rng.uniform(0.0, 0.5, 3) if rng.random() < 0.3 else np.zeros(3))),
         seam_share=float(rng.uniform(0.1, 0.8)) if look == "flat" else 1.0,
         symmetric=bool(look == "flat" and rng.random() < 0.75),
+        details=bool(look == "flat" and rng.random() < 0.6),
     )
 
 
@@ -269,7 +271,66 @@ def _flat_ink(panels: list[ProjectedPanel], style: StrokeStyle, rng: np.random.G
     filled = np.asarray(mask)
     eroded = 255 - max_filter(255 - filled, 2 * width + 1)  # (H, W): the silhouette shrunk by the stroke width
     silhouette = np.where(filled > eroded, 255, 0).astype(np.uint8)
-    return Image.fromarray(np.maximum(ink, silhouette), "L")
+    ink = np.maximum(ink, silhouette)
+    if style.details and filled.any():
+        ink = np.maximum(ink, _flat_details(filled > 0, width, style.symmetric, rng))
+    return Image.fromarray(ink, "L")
+
+
+def _shifted(mask: np.ndarray, dy: int) -> np.ndarray:
+    """mask (H, W) bool moved by dy rows (positive: down), with False shifted in."""
+    out = np.zeros_like(mask)
+    if dy > 0:
+        out[dy:] = mask[:-dy]
+    elif dy < 0:
+        out[:dy] = mask[-dy:]
+    else:
+        out[:] = mask
+    return out
+
+
+def _flat_details(filled: np.ndarray, width: int, symmetric: bool, rng: np.random.Generator) -> np.ndarray:
+    """The small things people draw on a flat, inside the garment's silhouette `filled` (H, W) bool: a band along
+    the hems (topstitching, ribbing), a band at the neckline, patch or kangaroo pockets, a button placket.
+    Returns ink (H, W) uint8. They say nothing about the garment's type, so a reader learns to look past them."""
+    rows, cols = np.nonzero(filled.any(axis=1))[0], np.nonzero(filled.any(axis=0))[0]
+    top, bottom, left, right = rows[0], rows[-1], cols[0], cols[-1]
+    height, span = max(bottom - top, 1), max(right - left, 1)
+    centre = (left + right) / 2.0
+    ink = Image.new("L", filled.shape[::-1], 0)
+    draw = ImageDraw.Draw(ink)
+    lines = np.zeros_like(filled)
+    if rng.random() < 0.6:  # a band along every lower edge: each point d above the hem
+        d = int(rng.uniform(0.02, 0.06) * height) + width
+        lines |= filled & ~_shifted(filled, -d) & _shifted(filled, -(d - width))
+    if rng.random() < 0.4:  # a neckline band, across the middle of the top edge
+        d = int(rng.uniform(0.015, 0.04) * height) + width
+        band = filled & ~_shifted(filled, d) & _shifted(filled, d - width)
+        x = np.arange(filled.shape[1])
+        lines |= band & (np.abs(x - centre) < 0.18 * span)[None, :]
+    inside = filled & _shifted(filled, height // 8) & _shifted(filled, -height // 8)
+    for _ in range(int(rng.choice([0, 1, 2], p=[0.4, 0.35, 0.25]))):  # pockets (a mirrored pair on a symmetric flat)
+        w, h = rng.uniform(0.12, 0.3) * span, rng.uniform(0.06, 0.16) * height
+        y0, y1 = top + 0.25 * height, bottom - 0.15 * height - h
+        x0, x1 = left + 0.05 * span, right - 0.05 * span - w
+        if y1 <= y0 or x1 <= x0:
+            continue
+        x, y = rng.uniform(x0, x1), rng.uniform(y0, y1)
+        boxes = [(x, y)] + ([(2 * centre - x - w, y)] if symmetric and abs(x + w / 2 - centre) > w else [])
+        for bx, by in boxes:
+            corners = np.array([[bx, by], [bx + w, by + h]]).round().astype(int)
+            (cx0, cy0), (cx1, cy1) = np.clip(corners, 0, np.array(filled.shape[::-1]) - 1)
+            if inside[cy0, cx0] and inside[cy1, cx1] and inside[cy0, cx1] and inside[cy1, cx0]:
+                draw.rectangle([cx0, cy0, cx1, cy1], outline=255, width=max(1, width - 1))
+    if rng.random() < 0.3:  # a button placket down the centre line
+        x = int(round(centre))
+        column = np.nonzero(inside[:, x])[0]
+        if len(column) > 2:
+            draw.line([(x, int(column[0])), (x, int(column[-1]))], fill=255, width=max(1, width - 1))
+            for y in np.arange(column[0] + 4, column[-1], max(4.0, 0.08 * height)):
+                r = max(1, width)
+                draw.ellipse([x + 2 * r - r, y - r, x + 2 * r + r, y + r], outline=255)
+    return np.maximum(np.asarray(ink), np.where(lines, 255, 0).astype(np.uint8))
 
 
 def draw_outlines(

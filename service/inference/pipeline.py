@@ -52,6 +52,13 @@ DIFFUSION = "pattern-diffusion"
 MAX_GENERATION_ATTEMPTS = 6
 
 
+def attempt_guidance(guidance: float, attempt: int) -> float:
+    """The guidance of a sample's attempt: as asked for the first two draws, then 1.5 and 2 times that. A draw
+    that was not the garment asked for follows its conditions too weakly; stronger guidance follows them more
+    (at the cost of variety, which a redraw no longer needs)."""
+    return min(MAX_GUIDANCE, guidance * (1.0 + 0.5 * min(max(attempt - 1, 0), 2)))
+
+
 class GenerationFailed(RuntimeError):
     """No valid pattern came out of the allowed attempts (never returned as a broken pattern)."""
 
@@ -220,7 +227,7 @@ class PatternGenerator:
             if not pending:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
-            latents = self._latents_for(feeds, request, pending, [attempt] * len(pending))
+            latents = self._latents_for(feeds, request, pending, [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
             for i, latent in zip(pending, latents):
                 decoded = self.autoencoder.decode_latent(latent)
                 if not decoded.valid:
@@ -232,13 +239,13 @@ class PatternGenerator:
             raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
         return [spec for _, spec in best]
 
-    def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int]) -> np.ndarray:
+    def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
         """Latents (n, 312, 6) on the code grid for the given sample indices and their attempt numbers."""
         conditional, unconditional = feeds
         n = len(indices)
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
         noise = np.stack([initial_noise(request.seed, i, a) for i, a in zip(indices, attempts)])  # (n, 39, 48)
-        x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, request.guidance, self.denoiser.clip_x0)
+        x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance, self.denoiser.clip_x0)
         latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 312, 6)
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
 

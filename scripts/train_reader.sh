@@ -1,0 +1,29 @@
+#!/bin/bash
+# The sketch reader's data and training (resumable: rerun to continue), logging to runs/*.log:
+# the shared samples with the engine's body-varied pairs (runs/combined, scripts/engine_data.sh), plus every design
+# with an upper garment re-made on one more sampled body (hoods and tops are few), each drawn 4 times as worn
+# and once laid flat; then `sewingldm train reader` with two seeds, exported as one ensemble to service/models/.
+set -e
+cd "$(dirname "$0")/.."  # the repository root
+SRC="${GARMENTCODEDATA:-../shared/data/garmentcodedata}"
+bash scripts/engine_data.sh
+if [ ! -d runs/engine_tops ]; then
+  rm -rf runs/top_designs && mkdir -p runs/top_designs
+  .venv/bin/python - "$SRC" runs/top_designs <<'PY'
+import sys
+from pathlib import Path
+from model_export.data import find_samples
+from model_export.dataset import sample_design
+from service.conditions.attributes import NONE, design_attributes
+src, out = sys.argv[1], Path(sys.argv[2])
+for sample in find_samples(src):
+    if design_attributes(sample_design(sample)).top not in (None, NONE):  # links, not copies
+        (out / sample.sample_id).symlink_to(sample.specification.parent.resolve())
+PY
+  .venv/bin/sewingldm engine sample --designs runs/top_designs --bodies 1 --seed 11 --out runs/engine_tops > runs/engine_tops.log 2>&1
+fi
+[ -f runs/reader_base/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/combined --out runs/reader_base --variants 4 > runs/reader_base.log 2>&1
+[ -f runs/reader_tops/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/engine_tops --out runs/reader_tops --variants 4 > runs/reader_tops.log 2>&1
+.venv/bin/sewingldm train reader --config model_export/configs/reader.yaml >> runs/reader_train.log 2>&1
+.venv/bin/sewingldm train reader --config model_export/configs/reader_seed1.yaml >> runs/reader_s1_train.log 2>&1
+.venv/bin/sewingldm export reader --ckpt runs/reader/ckpt.pt,runs/reader_s1/ckpt.pt
