@@ -57,3 +57,10 @@ def test_a_sketch_without_a_prompt_is_read_into_a_prompt(generators):
     assert pattern_attributes(spec).kind is not None
     assert (MODEL_DIR / checked.sketch_reader.entry["files"]["reader"]["path"]).exists()
     assert np.isfinite(checked.sketch_reader.logits(sketch[None])).all()
+
+
+def test_redraws_from_the_third_on_follow_the_conditions_more_strongly():
+    from service.inference.pipeline import MAX_GUIDANCE, attempt_guidance
+
+    assert [attempt_guidance(3.0, k) for k in range(6)] == [3.0, 3.0, 4.5, 6.0, 6.0, 6.0]
+    assert attempt_guidance(0.0, 5) == 0.0 and attempt_guidance(MAX_GUIDANCE, 4) == MAX_GUIDANCE

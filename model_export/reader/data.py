@@ -1,7 +1,8 @@
 """The sketch reader's training set: `sewingldm reader build --src DIR --out DIR [--variants K]`.
 
 Every sample of a GarmentCodeData-layout folder is draped on its own body, its arms posed at a random angle
-of 20-75 degrees below the horizontal (people draw sleeves anywhere from held out to hanging), and drawn from the front K times in random styles, half
+of 30-60 degrees below the horizontal (people draw sleeves anywhere from held out to hanging;
+wider, 20-75 degrees, read our flats worse: docs/results.md), and drawn from the front K times in random styles, half
 of them forced to the fashion-flat look (`sketch.StrokeStyle.look == "flat"`), the closest to what people draw.
 One more drawing shows the panels as GarmentCode lays them out flat around the body (`projected_views`): there
 trouser legs hang straight side by side and sleeves stand out from the shoulders, as in fashion flats.
@@ -34,7 +35,7 @@ from service.pattern.spec import SpecificationError
 
 READER_SET = "reader_set.npz"
 FLAT_SHARE = 0.5  # of the drawings forced to the fashion-flat look
-ARM_POSE_DEG = (20.0, 75.0)  # the arms' angle below the horizontal in a drawing: held out (flats) to hanging
+ARM_POSE_DEG = (30.0, 60.0)  # the arms' angle below the horizontal in a drawing (a body's arm_pose_angle range)
 STYLE_TRIES = 5  # a style can be too faint to leave any ink (thin, light, blurred); another is drawn
 
 

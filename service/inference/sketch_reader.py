@@ -4,7 +4,7 @@ A drawing alone tells the generator little that it can follow (issue 8: sketch-o
 people's flats right), while a caption it follows well. So for a sketch given without a prompt, the pipeline
 asks the reader what the garment is (kind, top and bottom type, sleeves, collar or hood, lengths, strapless)
 and writes that as the prompt, beside the sketch itself. The reader is trained on drawings of the draped
-training garments (`model_export/reader/`); its heads and their classes are defined here, once, for the
+training garments (the reader's training code); its heads and their classes are defined here, once, for the
 training labels and for reading the model's output.
 """
 
