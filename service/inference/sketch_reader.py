@@ -85,7 +85,7 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
     best = {head: int(np.argmax(p)) for head, p in probs.items()}
     kind = KINDS[best["kind"]]
     fields: dict[str, Any] = {"kind": kind}
-    has_top, has_bottom = kind in ("top", "dress", "jumpsuit"), kind != "top"
+    has_top = kind in ("top", "dress", "jumpsuit")
     top_classes, bottom_classes = READER_HEADS["top"], READER_HEADS["bottom"]
     if has_top:
         fields["top"] = top_classes[1 + int(np.argmax(probs["top"][1:]))]
