@@ -10,7 +10,7 @@ import torch
 
 from model_export.ae.model import AutoEncoderConfig, PatternAutoEncoder
 from service.inference.autoencoder import AUTOENCODER, quantize_latent
-from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
+from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest, set_model_entry
 from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics
 
@@ -83,9 +83,7 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         },
         "metrics": metrics or {},
     }
-    manifest = read_manifest(model_dir)
-    manifest.setdefault("models", {})[AUTOENCODER] = entry
-    write_manifest(manifest, model_dir)
+    set_model_entry(AUTOENCODER, entry, model_dir)
     return entry
 
 

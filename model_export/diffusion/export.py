@@ -15,7 +15,7 @@ import torch
 
 from model_export.diffusion.model import NUM_SLOTS, SLOT_VALUES, DiTConfig, PatternDiT, count_flops_per_step
 from service.conditions.sketch import SKETCH_SIZE
-from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
+from service.inference.models import MODEL_DIR, sha256_of, set_model_entry
 from service.inference.pipeline import DIFFUSION, guided_sample, initial_noise
 
 DENOISER_FILE = "dit_denoiser.onnx"
@@ -120,7 +120,5 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
         "parity_max_abs": parity,
         "metrics": metrics or {},
     }
-    manifest = read_manifest(model_dir)
-    manifest.setdefault("models", {})[DIFFUSION] = entry
-    write_manifest(manifest, model_dir)
+    set_model_entry(DIFFUSION, entry, model_dir)
     return entry

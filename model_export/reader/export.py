@@ -14,7 +14,7 @@ import torch
 
 from model_export.reader.model import ReaderConfig, ReaderEnsemble, SketchReader
 from service.conditions.sketch import SKETCH_SIZE
-from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
+from service.inference.models import MODEL_DIR, sha256_of, set_model_entry
 from service.inference.sketch_reader import HEAD_SIZES, READER_HEADS, SKETCH_READER, reading_from_logits
 
 READER_FILE = "sketch_reader.onnx"
@@ -76,7 +76,5 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
         "parity_max_abs": parity,
         "metrics": metrics or {},
     }
-    manifest = read_manifest(model_dir)
-    manifest.setdefault("models", {})[SKETCH_READER] = entry
-    write_manifest(manifest, model_dir)
+    set_model_entry(SKETCH_READER, entry, model_dir)
     return entry

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest
+from service.inference.models import MODEL_DIR, sha256_of, set_model_entry
 from service.inference.text_encoder import TEXT_ENCODER, TEXT_WIDTH, load_tokenizer, tokenize
 
 PARITY_PROMPTS = [
@@ -173,7 +173,5 @@ def export_text_encoder(model_dir: str | Path = MODEL_DIR, version: str = "1.0.0
         "width": TEXT_WIDTH,
         "metrics": {"float_onnx_max_abs_err": float_err, "int8_pooled_cosine_min": cosine},
     }
-    manifest = read_manifest(model_dir)
-    manifest.setdefault("models", {})[TEXT_ENCODER] = entry
-    write_manifest(manifest, model_dir)
+    set_model_entry(TEXT_ENCODER, entry, model_dir)
     return entry

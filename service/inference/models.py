@@ -34,6 +34,13 @@ def write_manifest(manifest: dict, model_dir: str | Path = MODEL_DIR) -> None:
     Path(model_dir, MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n", encoding="utf-8")
 
 
+def set_model_entry(name: str, entry: dict, model_dir: str | Path = MODEL_DIR) -> None:
+    """Install (or replace) one model's entry in the manifest, keeping the others."""
+    manifest = read_manifest(model_dir)
+    manifest.setdefault("models", {})[name] = entry
+    write_manifest(manifest, model_dir)
+
+
 def model_entry(name: str, model_dir: str | Path = MODEL_DIR) -> dict:
     """The manifest entry of a model, with every file checked against its sha256."""
     entry = read_manifest(model_dir)["models"].get(name)
