@@ -29,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from flats import EXPECTED_SCHEMA, FLATS, STYLE_NAMES, draw_flat  # noqa: E402
 
-from service.conditions.attributes import NONE, GarmentAttributes, defining_properties, pattern_attributes  # noqa: E402
+from service.conditions.attributes import GarmentAttributes, pattern_attributes, recognition_properties  # noqa: E402
 from service.conditions.sketch import preprocess_sketch  # noqa: E402
 from service.inference.pipeline import (  # noqa: E402
     DEFAULT_GUIDANCE, DEFAULT_STEPS, GenerationFailed, GenerationRequest, PatternGenerator,
@@ -41,16 +41,9 @@ TARGET = 0.90  # share of drawings with all four properties right
 
 
 def checked_properties(attributes: GarmentAttributes) -> dict:
-    """The four scored properties of a pattern's attributes, in the flats' `EXPECTED_SCHEMA` terms.
-
-    kind: as read (a jumpsuit or an unreadable garment matches no flat); sleeves, hood: as
-    `attributes.defining_properties` reads them (unknown counts as none); bottom: "pants", "skirt" (any skirt),
-    None (no bottom), or "unknown" when the bottom's panels could not be read (matches no flat).
-    """
-    found = defining_properties(attributes)
-    bottom = found.get("bottom", "unknown")
-    return {"kind": attributes.kind, "sleeves": bool(found.get("sleeves", False)), "hood": bool(found.get("hood", False)),
-            "bottom": None if bottom == NONE else bottom}
+    """The four scored properties of a pattern's attributes, in the flats' `EXPECTED_SCHEMA` terms
+    (`attributes.recognition_properties`; a jumpsuit or an unreadable garment matches no flat)."""
+    return recognition_properties(attributes)
 
 
 def recognise(generator: PatternGenerator, name: str, style: str, seed: int, steps: int, guidance: float,

@@ -22,6 +22,7 @@ from tqdm import tqdm
 from model_export.data import config_from_file
 from model_export.reader.data import load_reader_set
 from model_export.reader.model import ReaderConfig, SketchReader
+from service.conditions.attributes import GarmentAttributes, recognition_properties
 from service.inference.sketch_reader import HEAD_SIZES, IGNORE, READER_HEADS, reading_from_logits
 
 HEAD_INDEX = {head: h for h, head in enumerate(READER_HEADS)}
@@ -48,22 +49,18 @@ class TrainConfig:
         return config_from_file(cls, path)
 
 
-def coarse_properties(kind: str | None, top: str | None, sleeve: str | None, collar: str | None, bottom: str | None) -> tuple:
-    """(kind, sleeves or not, hood or not, skirt / pants / None): what the recognition check scores."""
-    has_top = top not in (None, "none")
-    coarse_bottom = None if bottom in (None, "none") else ("pants" if bottom == "pants" else "skirt")
-    return kind, bool(has_top and sleeve not in (None, "sleeveless")), bool(has_top and collar == "hood"), coarse_bottom
-
-
 def label_properties(labels: np.ndarray) -> tuple:
-    """The coarse properties of one label row."""
+    """The recognition check's four properties (`attributes.recognition_properties`) of one label row."""
     value = {head: (READER_HEADS[head][labels[h]] if labels[h] != IGNORE else None) for head, h in HEAD_INDEX.items()}
-    return coarse_properties(value["kind"], value["top"], value["sleeve_length"], value["collar"], value["bottom"])
+    collar = value["collar"]
+    attributes = GarmentAttributes(kind=value["kind"], top=value["top"], bottom=value["bottom"], sleeve_length=value["sleeve_length"],
+                                   collar=collar, hood=None if collar is None else collar == "hood")
+    return tuple(recognition_properties(attributes).values())
 
 
 def reading_properties(logits: np.ndarray) -> tuple:
-    a = reading_from_logits(logits).attributes
-    return coarse_properties(a.kind, a.top, a.sleeve_length, a.collar, a.bottom)
+    """The same four properties of the reading the service makes of these logits."""
+    return tuple(recognition_properties(reading_from_logits(logits).attributes).values())
 
 
 def group_weights(labels: np.ndarray) -> np.ndarray:

@@ -806,3 +806,12 @@ def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> li
     """The defining properties that `requested` states and `found` states otherwise (or cannot tell)."""
     asked, got = defining_properties(requested), defining_properties(found)
     return [name for name in DEFINING_PROPERTIES if name in asked and got.get(name) != asked[name]]
+
+
+def recognition_properties(a: GarmentAttributes) -> dict[str, Any]:
+    """The four properties a sketch-recognition check scores: kind, sleeves or not, hood or not (unknown counts as
+    none), and the bottom as "pants", "skirt", None (no bottom) or "unknown" (it could not be read)."""
+    found = defining_properties(a)
+    bottom = found.get("bottom", "unknown")
+    return {"kind": a.kind, "sleeves": bool(found.get("sleeves", False)), "hood": bool(found.get("hood", False)),
+            "bottom": None if bottom == NONE else bottom}

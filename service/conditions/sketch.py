@@ -255,6 +255,7 @@ def _flat_ink(panels: list[ProjectedPanel], style: StrokeStyle, rng: np.random.G
     mask = Image.new("L", (canvas_px, canvas_px), 0)
     ink = np.zeros((canvas_px, canvas_px), dtype=np.uint8)
     draw_folds = rng.random() < 0.2
+    thin = dataclasses.replace(style, width_px=max(1.0, style.width_px * 0.6))  # folds: thinner strokes
     for side in ([panels, _mirrored(panels)] if style.symmetric else [panels]):
         side_ink = Image.new("L", (canvas_px, canvas_px), 0)
         draw, draw_mask = ImageDraw.Draw(side_ink), ImageDraw.Draw(mask)
@@ -266,7 +267,7 @@ def _flat_ink(panels: list[ProjectedPanel], style: StrokeStyle, rng: np.random.G
             if rng.random() < style.seam_share:
                 _stroke(draw, pixels, style, rng)
             for line in panel.lines if draw_folds else ():
-                _stroke(draw, _to_pixels(line, style, canvas_px), dataclasses.replace(style, width_px=max(1.0, style.width_px * 0.6)), rng, closed=False)
+                _stroke(draw, _to_pixels(line, style, canvas_px), thin, rng, closed=False)
         ink = np.maximum(ink, np.asarray(side_ink))
     filled = np.asarray(mask)
     eroded = 255 - max_filter(255 - filled, 2 * width + 1)  # (H, W): the silhouette shrunk by the stroke width
