@@ -156,9 +156,11 @@ def cmd_engine(args) -> int:
         return 0
     out = Path(args.out)
     if args.designs:
-        total = len([p for p in Path(args.designs).iterdir() if p.is_dir()]) * max(args.bodies, 1)
+        designs = len([p for p in Path(args.designs).iterdir() if p.is_dir()])
+        total = (min(designs, args.limit) if args.limit else designs) * max(args.bodies, 1)
         with tqdm(total=total, desc="engine sample", unit="garment") as bar:
-            report = sample.remake_designs(Path(args.designs), out, bodies=args.bodies, seed=args.seed, progress=bar)
+            report = sample.remake_designs(Path(args.designs), out, bodies=args.bodies, seed=args.seed, progress=bar,
+                                           limit=args.limit, variant=args.variant)
     else:
         with tqdm(total=args.n, desc="engine sample", unit="garment") as bar:
             report = sample.sample_garments(args.n, args.seed, out, Path(args.space), max(args.bodies, 1), progress=bar)
@@ -215,6 +217,7 @@ def register(commands) -> None:
     r.set_defaults(run=cmd_dataset_reader)
 
     from model_export.engine.sample import DEFAULT_SPACE
+    from model_export.engine.variants import VARIANTS
 
     p = commands.add_parser("engine", help="the garment engine: sample garments on sampled bodies, compare with real ones")
     sub = p.add_subparsers(dest="action", required=True)
@@ -225,6 +228,9 @@ def register(commands) -> None:
     s.add_argument("--designs", help="re-make the designs of this GarmentCodeData-layout folder instead")
     s.add_argument("--bodies", type=int, default=0, help="sampled bodies per design (0 with --designs: each design's own body)")
     s.add_argument("--space", default=str(DEFAULT_SPACE), help="GarmentCode's design space (design_params/default.yaml)")
+    s.add_argument("--limit", type=int, default=0, help="with --designs: only the first N designs (by id)")
+    s.add_argument("--variant", choices=sorted(VARIANTS), help="with --designs: re-make this edit of each design "
+                   "(hooded-top: the upper garment alone, sleeved, with a hood)")
     s.set_defaults(run=cmd_engine)
     c = sub.add_parser("compare", help="re-make real samples from their design and body files and compare")
     c.add_argument("--data", required=True)

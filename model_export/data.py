@@ -118,12 +118,14 @@ def find_samples(root: str | Path) -> list[Sample]:
     return sorted(samples, key=lambda s: s.sample_id)
 
 
-BODY_VARIANT = re.compile(r"_b\d+$")  # the garment engine's `<design id>_b<k>`: that design on sampled body k
+# The garment engine's `<design id>_b<k>` (that design on sampled body k) and `<design id>_<variant>_b<k>` (an
+# edit of it, `engine.variants`, its name in lower case): both are the design's.
+BODY_VARIANT = re.compile(r"(?:_[a-z][a-z_]*)?_b\d+$")
 
 
 def is_validation_id(sample_id: str, validation_fraction: float = 0.1) -> bool:
     """Whether an id belongs to the validation split: a fixed function of the id alone. A design re-made on
-    other bodies (`<id>_b<k>`) stays on its design's side, so no validation design is trained on."""
+    other bodies (`<id>_b<k>`), or edited (`<id>_hooded_top_b<k>`), stays on its design's side, so no validation design is trained on."""
     digest = hashlib.sha256(BODY_VARIANT.sub("", sample_id).encode("utf-8")).digest()
     return int.from_bytes(digest[:8], "big") / 2**64 < validation_fraction
 

@@ -216,6 +216,30 @@ def test_remake_on_sampled_bodies(tmp_path):
     assert len(set(waists)) == 3
 
 
+@needs_data
+def test_hooded_top_variant_makes_hoodies_of_upper_garments(tmp_path):
+    from model_export.data import find_samples
+    from model_export.dataset import sample_design
+    from model_export.engine.variants import hooded_top
+    from service.conditions.attributes import design_attributes, pattern_attributes, recognition_properties
+
+    source = tmp_path / "src"
+    source.mkdir()
+    for sample_id in ("rand_3M2ONX1D40", "rand_0CPIL3JGXE"):  # a sleeveless shirt over a skirt; a skirt alone
+        (source / sample_id).symlink_to(DATA / sample_id)
+    skirt = read_design_values(DATA / "rand_0CPIL3JGXE" / "rand_0CPIL3JGXE_design_params.yaml")
+    assert hooded_top(skirt) is None  # no upper garment to put a hood on
+    report = remake_designs(source, tmp_path / "out", bodies=1, seed=3, variant="hooded-top")
+    assert report.written == 1
+    [sample] = find_samples(tmp_path / "out")
+    assert sample.sample_id == "rand_3M2ONX1D40_hooded_top_b0"
+    hoodie = {"kind": "top", "sleeves": True, "hood": True, "bottom": None}
+    assert recognition_properties(design_attributes(sample_design(sample))) == hoodie
+    spec = parse_specification(json.loads(sample.specification.read_text()))
+    assert not validate_specification(spec)
+    assert recognition_properties(pattern_attributes(spec)) == hoodie
+
+
 def test_design_values_reads_both_forms():
     tree = {"design": {"meta": {"upper": {"v": None}, "bottom": {"v": "Pants", "range": ["Pants"]}}}}
     assert design_values(tree) == {"meta": {"upper": None, "bottom": "Pants"}}
@@ -229,3 +253,4 @@ def test_body_variants_stay_on_their_designs_side_of_the_split():
     assert any(is_validation_id(i) for i in ids) and not all(is_validation_id(i) for i in ids)
     for i in ids:
         assert is_validation_id(f"{i}_b0") == is_validation_id(f"{i}_b17") == is_validation_id(i)
+        assert is_validation_id(f"{i}_hooded_top_b0") == is_validation_id(i)

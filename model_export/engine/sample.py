@@ -24,6 +24,7 @@ from service.conditions.body import sample_bodies
 from ..data import load_yaml, read_design_values
 from .component import ImpossibleDesign, UnsupportedDesign
 from .garment import build_pattern, complete_body
+from .variants import VARIANTS
 
 # libyaml's dumper where PyYAML has it: the design file of ~900 lines is most of a sample's writing time.
 YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -128,18 +129,25 @@ def sample_garments(n: int, seed: int, out_dir: Path, space_path: Path = DEFAULT
 
 
 def remake_designs(designs_dir: Path, out_dir: Path, bodies: int = 0, seed: int = 0, progress=None,
-                   limit: int = 0) -> SampleReport:
-    """Every design of a GarmentCodeData-layout folder on its own body, or (bodies > 0) on that many sampled ones."""
+                   limit: int = 0, variant: str | None = None) -> SampleReport:
+    """Every design of a GarmentCodeData-layout folder on its own body, or (bodies > 0) on that many sampled ones;
+    with `variant` (a name of `variants.VARIANTS`), that edit of each design it applies to, the others skipped."""
     report = SampleReport()
     folders = sorted(p for p in Path(designs_dir).iterdir() if (p / f"{p.name}_design_params.yaml").exists())
     folders = folders[:limit] if limit else folders
+    edit = VARIANTS[variant] if variant else None
+    suffix = f"_{variant.replace('-', '_')}" if variant else ""
     sampled = body_stream(seed) if bodies else None
     for folder in folders:
         design = read_design_values(folder / f"{folder.name}_design_params.yaml")
+        if edit is not None and (design := edit(design)) is None:
+            if progress is not None:
+                progress.update(max(bodies, 1))
+            continue
         if sampled is None:
-            pairs = [(folder.name, load_yaml(folder / f"{folder.name}_body_measurements.yaml")["body"])]
+            pairs = [(folder.name + suffix, load_yaml(folder / f"{folder.name}_body_measurements.yaml")["body"])]
         else:
-            pairs = [(f"{folder.name}_b{k}", next(sampled)) for k in range(bodies)]
+            pairs = [(f"{folder.name}{suffix}_b{k}", next(sampled)) for k in range(bodies)]
         for sample_id, body in pairs:
             spec = make_garment(design, body, report)
             if spec is not None:
