@@ -104,9 +104,12 @@ def cmd_export(args) -> int:
         print(f"exported {entry['name']} {entry['version']} (conditions {','.join(entry['conditions'])}): "
               f"sampler parity torch vs onnx {entry['parity_max_abs']:.2e}")
         return 0
-    from model_export.ae.export import export_autoencoder
+    from model_export.ae.export import export_autoencoder, requantize_decoder
 
-    entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, args.version)
+    if args.requantize:
+        entry = requantize_decoder(args.model_dir)
+    else:
+        entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, args.version)
     print(f"exported {entry['name']} {entry['version']}: latent {entry['latent_shape']}, files "
           + ", ".join(f"{role} {item['path']} ({item['sha256'][:12]})" for role, item in entry["files"].items()))
     return 0
@@ -183,6 +186,8 @@ def register(commands) -> None:
                                                "reader: several, comma-separated, export as one ensemble)")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default="1.0.0")
+    p.add_argument("--requantize", action="store_true",
+                   help="ae: quantize the installed float decoder to int8 again, without a checkpoint")
     p.set_defaults(run=cmd_export)
 
     p = commands.add_parser("evaluate", help="evaluate a shipped model on a GarmentCodeData-layout folder")

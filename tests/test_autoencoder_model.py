@@ -6,7 +6,7 @@ import torch
 import yaml
 
 from conftest import make_skirt_document
-from model_export.ae.export import export_onnx, parity
+from model_export.ae.export import FLOAT_HEAD_PREFIX, export_onnx, parity, quantize_decoder
 from model_export.ae.losses import autoencoder_losses
 from model_export.ae.model import AE_Tiny, PatternAutoEncoder, fsq
 from model_export.ae.train import TrainConfig, stitch_pair_rows, train
@@ -98,3 +98,23 @@ def test_onnx_export_matches_torch_before_rounding_and_in_the_codes(tmp_path):
     features = np.concatenate([x.numpy(), np.random.default_rng(0).normal(size=x.shape).astype(np.float32)])
     result = parity(model, encoder_path, decoder_path, features)
     assert result["encoder_max_abs"] < 1e-4 and result["decoder_max_abs"] < 1e-4 and result["codes_identical"]
+
+
+def test_int8_decoder_quantizes_the_blocks_keeps_the_head_float_and_stays_close(tmp_path):
+    import onnx
+    import onnxruntime as ort
+
+    torch.manual_seed(0)
+    model = PatternAutoEncoder(AE_Tiny()).eval()
+    _, decoder_path = export_onnx(model, tmp_path)
+    int8_path = quantize_decoder(decoder_path, tmp_path / "int8.onnx")
+    graph = onnx.load(str(int8_path)).graph
+    weights = {init.name for init in graph.initializer}
+    float_weight_products = [n.name for n in graph.node if n.op_type == "MatMul" and n.input[1] in weights]
+    assert any(n.op_type == "MatMulInteger" for n in graph.node)  # the blocks' weights are int8
+    assert float_weight_products and all(name.startswith(FLOAT_HEAD_PREFIX) for name in float_weight_products)
+    codes = np.random.default_rng(1).integers(-2, 3, (4, model.cfg.latent_tokens, model.cfg.latent_dim)).astype(np.float32) / 2
+    run = lambda path: ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"latent": codes})[0]  # noqa: E731
+    exact, quantized = run(decoder_path), run(int8_path)
+    assert quantized.shape == exact.shape
+    assert np.abs(quantized - exact).max() < 0.05 * np.abs(exact).max()

@@ -1,7 +1,9 @@
 import json
 
 from conftest import needs_shared_data, shared_specification_files
-from service.pattern.spec import SpecificationError, load_specification, parse_specification, specification_to_dict, stitch_is_right_wrong
+from service.pattern.spec import (
+    SpecificationError, load_specification, parse_specification, specification_json, specification_to_dict, stitch_is_right_wrong,
+)
 
 import pytest
 
@@ -11,6 +13,14 @@ def test_every_shared_specification_is_written_back_as_read():
     for path in shared_specification_files():
         document = json.loads(path.read_text())
         assert specification_to_dict(parse_specification(document)) == document, path
+
+
+def test_the_json_bytes_are_the_dict_written_compactly(skirt_document):
+    spec = parse_specification(skirt_document)
+    written = specification_json(spec)
+    assert json.loads(written) == specification_to_dict(spec) == skirt_document
+    assert b": " not in written and b", " not in written  # compact, as a response body
+    assert specification_json(parse_specification(json.loads(written))) == written  # stable bytes
 
 
 def test_optional_fields_stay_absent_and_unknown_keys_are_kept(skirt_document):

@@ -15,6 +15,10 @@ from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics
 
 ENCODER_FILE, DECODER_FILE, STATS_FILE = "ae_encoder.onnx", "ae_decoder.onnx", "ae_statistics.json"
+DECODER_INT8_FILE = "ae_decoder_int8.onnx"
+# The decoder's output head stays float: the flags are read by sign and the stitch tags by distance, and int8
+# there cost 0.1 cm of Panel L2 and 40% of Stitch Acc (per-tensor) in the measurements of docs/benchmarks.md.
+FLOAT_HEAD_PREFIX = "/to_edges/"
 
 
 class BoundedEncoder(torch.nn.Module):
@@ -55,11 +59,43 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, P
     return encoder_path, decoder_path
 
 
+def quantize_decoder(float_path: str | Path, out_path: str | Path) -> Path:
+    """The decoder with int8 weights (one scale per output channel) and dynamically quantized activations in
+    its blocks, its output head float: about half the decoder's time on this CPU, with Panel L2 and Stitch Acc
+    within 0.01 cm and 0.01 points of the float decoder's (docs/benchmarks.md). The encoder stays float, so
+    that its codes are exactly torch's."""
+    import onnx
+    from onnxruntime.quantization import QuantType, quantize_dynamic
+
+    graph = onnx.load(str(float_path)).graph
+    head = [node.name for node in graph.node if node.op_type == "MatMul" and node.name.startswith(FLOAT_HEAD_PREFIX)]
+    quantize_dynamic(str(float_path), str(out_path), weight_type=QuantType.QInt8, per_channel=True, nodes_to_exclude=head)
+    return Path(out_path)
+
+
+def decoder_files(model_dir: str | Path) -> dict[str, dict]:
+    """The manifest's decoder files: the int8 decoder the service runs, quantized now from the float one,
+    which stays beside it as the reference that torch parity is checked on."""
+    float_path = Path(model_dir) / DECODER_FILE
+    int8_path = quantize_decoder(float_path, Path(model_dir) / DECODER_INT8_FILE)
+    return {role: {"path": path.name, "sha256": sha256_of(path)} for role, path in (("decoder", int8_path), ("decoder_float", float_path))}
+
+
+def requantize_decoder(model_dir: str | Path = MODEL_DIR) -> dict:
+    """Quantize the installed float decoder again and record both files in the manifest (no checkpoint needed)."""
+    manifest = read_manifest(model_dir)
+    entry = manifest["models"][AUTOENCODER]
+    entry["files"].update(decoder_files(model_dir))
+    set_model_entry(AUTOENCODER, entry, model_dir)
+    return entry
+
+
 def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0",
                        metrics: dict | None = None) -> dict:
-    """Export a checkpoint into `model_dir` and record it in the manifest; returns the manifest entry."""
+    """Export a checkpoint into `model_dir` (the encoder, the float decoder and its int8 version) and record
+    it in the manifest; returns the manifest entry."""
     model, ckpt = load_checkpoint(ckpt_path)
-    encoder_path, decoder_path = export_onnx(model, model_dir)
+    encoder_path, _ = export_onnx(model, model_dir)
     stats = FeatureStatistics.from_json(ckpt["stats"])
     stats.save(Path(model_dir) / STATS_FILE)
     train_config = ckpt["config"]
@@ -68,8 +104,9 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         "version": version,
         "exported": datetime.date.today().isoformat(),
         "files": {
-            role: {"path": Path(path).name, "sha256": sha256_of(path)}
-            for role, path in (("encoder", encoder_path), ("decoder", decoder_path), ("statistics", Path(model_dir) / STATS_FILE))
+            **{role: {"path": Path(path).name, "sha256": sha256_of(path)}
+               for role, path in (("encoder", encoder_path), ("statistics", Path(model_dir) / STATS_FILE))},
+            **decoder_files(model_dir),
         },
         "latent_shape": [model.cfg.latent_tokens, model.cfg.latent_dim],
         "levels": model.cfg.levels,

@@ -6,10 +6,10 @@ from dataclasses import dataclass
 from typing import Annotated, Literal
 
 from fastapi import Query
-from fastapi.responses import JSONResponse, Response
+from fastapi.responses import Response
 
 from ..pattern.render import render_png, render_svg
-from ..pattern.spec import Specification, specification_to_dict
+from ..pattern.spec import Specification, specification_json
 
 Format = Literal["json", "svg", "png"]
 View = Literal["flat", "front", "back"]
@@ -42,16 +42,14 @@ def render(spec: Specification, preview: PreviewOptions) -> bytes:
     return render_png(spec, preview.view)
 
 
-def pattern_response(content: dict | bytes, preview: PreviewOptions, headers: dict[str, str] | None = None) -> Response:
-    if preview.format == "json":
-        return JSONResponse(content, headers=headers)
+def pattern_response(content: bytes, preview: PreviewOptions, headers: dict[str, str] | None = None) -> Response:
     return Response(content, media_type=PATTERN_MEDIA_TYPES[preview.format], headers=headers)
 
 
-def pattern_content(specs: list[Specification], preview: PreviewOptions) -> dict | bytes:
+def pattern_content(specs: list[Specification], preview: PreviewOptions) -> bytes:
     """One pattern's JSON or picture, or {"samples": [...]} for several (pictures are of one pattern only)."""
     if preview.format != "json":
         return render(specs[0], preview)
     if len(specs) == 1:
-        return specification_to_dict(specs[0])
-    return {"samples": [specification_to_dict(spec) for spec in specs]}
+        return specification_json(specs[0])
+    return b'{"samples":[' + b",".join(specification_json(spec) for spec in specs) + b"]}"

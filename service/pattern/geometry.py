@@ -46,4 +46,7 @@ def outline_of_polylines(polylines: list[np.ndarray]) -> np.ndarray:
 def polygon_area(points: np.ndarray) -> float:
     """Signed area (cm^2) of a closed polygon (M, 2); positive when counterclockwise."""
     x, y = points[:, 0], points[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    if len(points) < 3:
+        return 0.0
+    # The shoelace sum over the segments i -> i + 1, the closing one (last -> first) added on its own.
+    return 0.5 * float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0])

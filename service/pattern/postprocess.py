@@ -20,7 +20,7 @@ from . import representation as rep
 from .placement import quaternion_to_matrix
 from .spec import Specification
 from .panel_slots import slot_of
-from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections, validate_specification
+from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections_of, validate_specification
 
 MAX_STITCH_TAG_DISTANCE_CM = 6.0  # two stitched edges further apart than this are not one stitch
 
@@ -48,40 +48,41 @@ def binarize(edge_features: np.ndarray) -> np.ndarray:
 def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = None, untangle: bool = True) -> np.ndarray:
     """(R, 29) raw features with -1/+1 flags -> the same pattern with closed loops, one placement per panel,
     feasible arcs, outlines that do not fold over themselves (unless `untangle` is False) and mutually paired
-    stitches."""
+    stitches. All slots are repaired together (one array operation each), the rare reorderings per slot."""
     repairs = repairs if repairs is not None else []
     max_edges = edge_features.shape[0] // rep.NUM_SLOTS
     f = np.array(edge_features, dtype=np.float64, copy=True).reshape(rep.NUM_SLOTS, max_edges, rep.NUM_FEATURES)
-    for slot in range(rep.NUM_SLOTS):
-        real = f[slot, :, rep.EDGE_MASK] > 0  # (E,)
-        count = int(real.sum())
-        if count == 0:
-            continue
-        if count < 3:
-            f[slot] = rep.empty_edge_features(max_edges)[slot]
-            repairs.append(f"slot {slot}: dropped a panel of {count} edges")
-            continue
-        if not real[:count].all():  # edges after a gap: keep them, in order, as one loop
-            order = np.concatenate([np.nonzero(real)[0], np.nonzero(~real)[0]])
-            f[slot] = f[slot, order]
-            repairs.append(f"slot {slot}: closed gaps in the edge sequence")
-        rows = f[slot, :count]  # (N, 29) view
-        rows[:, rep.ROTATION] = rows[:, rep.ROTATION].mean(axis=0)
-        rows[:, rep.TRANSLATION] = rows[:, rep.TRANSLATION].mean(axis=0)
-        vectors = rows[:, rep.EDGE_VECTOR]
-        gap = vectors.sum(axis=0)  # (2,) cm; 0 for a closed loop
-        lengths = np.linalg.norm(vectors, axis=1)
-        if np.linalg.norm(gap) > 0 and lengths.sum() > 0:
-            # Spread the closing error over the edges in proportion to their length.
-            rows[:, rep.EDGE_VECTOR] = vectors - gap[None, :] * (lengths / lengths.sum())[:, None]
-        circle = rep.edge_type_masks(rows)[curves.CIRCLE]
-        half_chord = np.linalg.norm(rows[:, rep.EDGE_VECTOR], axis=1) / 2
-        too_short = circle & (rows[:, rep.CIRCLE_RADIUS] < half_chord)  # a semicircle's exact radius is fine
-        if too_short.any():
-            rows[too_short, rep.CIRCLE_RADIUS] = half_chord[too_short] * (1 + 1e-6)
-            repairs.append(f"slot {slot}: lengthened {int(too_short.sum())} arc radii to half their chord")
-        if untangle:
-            f[slot, :count] = untangle_outline(rows, repairs, f"slot {slot}")
+    real = f[..., rep.EDGE_MASK] > 0  # (S, E)
+    counts = real.sum(axis=1)  # (S,)
+    for slot in np.nonzero((counts > 0) & (counts < 3))[0]:
+        f[slot] = rep.empty_edge_features(max_edges)[slot]
+        repairs.append(f"slot {slot}: dropped a panel of {counts[slot]} edges")
+    leading = np.arange(max_edges)[None, :] < counts[:, None]  # (S, E) where a panel's edges belong: first
+    for slot in np.nonzero((counts >= 3) & (real != leading).any(axis=1))[0]:  # edges after a gap: keep them, in order, as one loop
+        order = np.concatenate([np.nonzero(real[slot])[0], np.nonzero(~real[slot])[0]])
+        f[slot] = f[slot, order]
+        repairs.append(f"slot {slot}: closed gaps in the edge sequence")
+    real = f[..., rep.EDGE_MASK] > 0  # (S, E), each panel's edges now first
+    counts = real.sum(axis=1)  # (S,)
+    for columns in (rep.ROTATION, rep.TRANSLATION):  # one placement per panel: the mean over its edges
+        mean = np.where(real[..., None], f[..., columns], 0.0).sum(axis=1) / np.maximum(counts, 1)[:, None]  # (S, c)
+        f[..., columns] = np.where(real[..., None], mean[:, None, :], f[..., columns])
+    vectors = np.where(real[..., None], f[..., rep.EDGE_VECTOR], 0.0)  # (S, E, 2) cm
+    gap = vectors.sum(axis=1)  # (S, 2) cm; 0 for a closed loop
+    lengths = np.linalg.norm(vectors, axis=-1)  # (S, E)
+    total = lengths.sum(axis=1)  # (S,)
+    closing = (np.abs(gap).sum(axis=1) > 0) & (total > 0)  # (S,)
+    # Spread the closing error over the edges in proportion to their length.
+    spread = gap[:, None, :] * (lengths / np.where(total > 0, total, 1.0)[:, None])[..., None]  # (S, E, 2)
+    f[..., rep.EDGE_VECTOR] = np.where((real & closing[:, None])[..., None], vectors - spread, f[..., rep.EDGE_VECTOR])
+    half_chord = np.linalg.norm(f[..., rep.EDGE_VECTOR], axis=-1) / 2  # (S, E)
+    too_short = real & rep.edge_type_masks(f)[curves.CIRCLE] & (f[..., rep.CIRCLE_RADIUS] < half_chord)  # a semicircle's exact radius is fine
+    f[..., rep.CIRCLE_RADIUS] = np.where(too_short, half_chord * (1 + 1e-6), f[..., rep.CIRCLE_RADIUS])
+    for slot in np.nonzero(too_short.any(axis=1))[0]:
+        repairs.append(f"slot {slot}: lengthened {int(too_short[slot].sum())} arc radii to half their chord")
+    if untangle:
+        for slot in np.nonzero(counts)[0]:
+            f[slot, :counts[slot]] = untangle_outline(f[slot, :counts[slot]], repairs, f"slot {slot}")
     f = f.reshape(-1, rep.NUM_FEATURES)
     _pair_stitches(f, repairs)
     return f
@@ -102,7 +103,7 @@ def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = 
 
 UNTANGLE_MARGIN_CM = 0.5  # a move goes this much further than the least that removes its crossing
 MIN_REPAIRED_EDGE_CM = 0.1  # no move shortens an edge below this
-MOVE_BISECTIONS = 5  # halvings of a move's size when searching for the least that removes a crossing
+MOVE_BISECTIONS = 6  # halvings of a move's size when searching for the least that removes a crossing (1/64 of its reach)
 CONVEX_FACTORS = (0.25, 0.5, 0.75, 1.0)  # shares of the way to a convex loop, the last resort
 MAX_UNTANGLE_MOVES = 64
 MIN_MOVE_CM = 1e-6  # a candidate move smaller than this is none
@@ -121,15 +122,35 @@ class _Outline:
 
     @classmethod
     def of(cls, rows: np.ndarray) -> "_Outline":
-        n = len(rows)
-        vertices = np.concatenate([np.zeros((1, 2)), np.cumsum(rows[:-1, rep.EDGE_VECTOR], axis=0)])  # as decode_pattern
-        edges = [rep._edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())]  # as decode_pattern
-        kinds = [e["curvature"]["type"] if "curvature" in e else curves.STRAIGHT for e in edges]
-        params = [e["curvature"]["params"] if "curvature" in e else None for e in edges]
-        polylines = curves.sample_edges(vertices, np.roll(vertices, -1, axis=0), kinds, params, geometry.CURVE_SAMPLES)
-        points = geometry.outline_of_polylines(polylines)
-        owner = np.repeat(np.arange(n), [len(p) - 1 for p in polylines])
-        return cls(rows, vertices, polylines, points, owner, self_intersections(points))
+        return cls.of_many([rows])[0]
+
+    @classmethod
+    def of_many(cls, candidates: list[np.ndarray | None]) -> list["_Outline | None"]:
+        """`of` for several panels' rows at once (None stays None): one sampling pass over all their edges and
+        one vectorized crossing test over all their outlines, which is what makes trying many moves cheap."""
+        present = [rows for rows in candidates if rows is not None]
+        starts, ends, kinds, params, vertex_sets = [], [], [], [], []
+        for rows in present:
+            n = len(rows)
+            vertices = np.concatenate([np.zeros((1, 2)), np.cumsum(rows[:-1, rep.EDGE_VECTOR], axis=0)])  # as decode_pattern
+            edges = [rep._edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())]  # as decode_pattern
+            kinds += [e["curvature"]["type"] if "curvature" in e else curves.STRAIGHT for e in edges]
+            params += [e["curvature"]["params"] if "curvature" in e else None for e in edges]
+            starts.append(vertices)
+            ends.append(np.concatenate([vertices[1:], vertices[:1]]))  # np.roll, at a fifth of its overhead
+            vertex_sets.append(vertices)
+        if not present:
+            return [None] * len(candidates)
+        lines = curves.sample_edges(np.concatenate(starts), np.concatenate(ends), kinds, params, geometry.CURVE_SAMPLES)
+        bounds = np.concatenate([[0], np.cumsum([len(rows) for rows in present])])
+        polylines = [lines[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
+        points = [geometry.outline_of_polylines(p) for p in polylines]
+        built = iter([
+            cls(rows, vertices, lines_k, points_k, np.repeat(np.arange(len(rows)), [len(q) - 1 for q in lines_k]), crossings)
+            for rows, vertices, lines_k, points_k, crossings in zip(present, vertex_sets, polylines, points,
+                                                                    self_intersections_of(points))
+        ])
+        return [None if rows is None else next(built) for rows in candidates]
 
     def folds(self) -> bool:
         """Whether validation rejects this outline as self-intersecting."""
@@ -161,7 +182,7 @@ def _with_vertices(rows: np.ndarray, vertices: np.ndarray) -> np.ndarray | None:
     """Rows whose loop runs through `vertices` (N, 2): arcs keep their shape (radius scaled with the chord),
     and a moved first vertex moves the translation so that the other vertices stay where they were in 3D.
     None when an edge would get shorter than MIN_REPAIRED_EDGE_CM."""
-    vectors = np.roll(vertices, -1, axis=0) - vertices  # (N, 2)
+    vectors = np.concatenate([vertices[1:], vertices[:1]]) - vertices  # (N, 2)
     old, new = np.linalg.norm(rows[:, rep.EDGE_VECTOR], axis=1), np.linalg.norm(vectors, axis=1)  # (N,)
     if np.any((new < MIN_REPAIRED_EDGE_CM) & (new < old)):
         return None
@@ -169,7 +190,8 @@ def _with_vertices(rows: np.ndarray, vertices: np.ndarray) -> np.ndarray | None:
     circle = rep.edge_type_masks(rows)[curves.CIRCLE] & (old > 0)
     out[circle, rep.CIRCLE_RADIUS] *= new[circle] / old[circle]
     out[:, rep.EDGE_VECTOR] = vectors
-    out[:, rep.TRANSLATION] += quaternion_to_matrix(rows[0, rep.ROTATION])[:, :2] @ vertices[0]
+    if vertices[0].any():  # the first vertex moved off the origin
+        out[:, rep.TRANSLATION] += quaternion_to_matrix(rows[0, rep.ROTATION])[:, :2] @ vertices[0]
     return out
 
 
@@ -258,32 +280,31 @@ def _untangling_moves(outline: _Outline) -> list[_Move]:
 
 
 def _least_untangling_move(outline: _Outline) -> tuple[float, str, _Outline] | None:
-    """(displacement cm, description, the new outline) of the smallest move that leaves fewer crossings, if any."""
-    best: tuple[float, str, _Outline] | None = None
+    """(displacement cm, description, the new outline) of the smallest move that leaves fewer crossings, if any.
+
+    Every candidate is tried at once: first all the way (t = 1), then those that remove a crossing are
+    bisected together toward their least size, then given the margin; each round is one `_Outline.of_many`."""
     count = len(outline.crossings)
 
-    def fewer(t: float, move: _Move) -> _Outline | None:
-        rows = move.rows(t)
-        after = None if rows is None else _Outline.of(rows)
-        return after if after is not None and len(after.crossings) < count else None
+    def fewer(trials: list[tuple[_Move, float]]) -> list[_Outline | None]:
+        after = _Outline.of_many([move.rows(t) for move, t in trials])
+        return [a if a is not None and len(a.crossings) < count else None for a in after]
 
-    for move in sorted(_untangling_moves(outline), key=lambda m: m.reach):  # stable: deterministic ties
-        high = 1.0 if best is None else min(1.0, best[0] / move.reach)
-        after = fewer(high, move)
-        if after is None:
-            continue
-        low = 0.0
-        for _ in range(MOVE_BISECTIONS):
-            middle = (low + high) / 2
-            trial = fewer(middle, move)
-            low, high, after = (low, middle, trial) if trial is not None else (middle, high, after)
-        margin = min(1.0, high + UNTANGLE_MARGIN_CM / move.reach)
-        trial = fewer(margin, move)
-        if trial is not None:
-            high, after = margin, trial
-        if best is None or high * move.reach < best[0]:
-            best = (high * move.reach, move.what, after)
-    return best
+    moves = sorted(_untangling_moves(outline), key=lambda m: m.reach)  # stable: deterministic ties
+    # (move, low, high, the outline at high) of each move that removes a crossing all the way
+    live = [(move, 0.0, 1.0, after) for move, after in zip(moves, fewer([(m, 1.0) for m in moves])) if after is not None]
+    for _ in range(MOVE_BISECTIONS):
+        trials = fewer([(move, (low + high) / 2) for move, low, high, _ in live])
+        live = [(move, low, (low + high) / 2, trial) if trial is not None else (move, (low + high) / 2, high, after)
+                for (move, low, high, after), trial in zip(live, trials)]
+    margins = [min(1.0, high + UNTANGLE_MARGIN_CM / move.reach) for move, _, high, _ in live]
+    trials = fewer([(move, margin) for (move, *_), margin in zip(live, margins)])
+    live = [(move, low, margin, trial) if trial is not None else (move, low, high, after)
+            for (move, low, high, after), margin, trial in zip(live, margins, trials)]
+    if not live:
+        return None
+    move, _, high, after = min(live, key=lambda item: item[2] * item[0].reach)  # the first of equals: the smaller reach
+    return high * move.reach, move.what, after
 
 
 def _convex_loop(vertices: np.ndarray) -> np.ndarray:
@@ -335,15 +356,16 @@ def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
     stitched = np.nonzero((f[:, rep.EDGE_MASK] > 0) & (f[:, rep.STITCH_MASK] > 0))[0]
     f[f[:, rep.EDGE_MASK] < 0, rep.STITCH_MASK] = -1.0
     paired = np.zeros(len(f), dtype=bool)
-    for i, j in rep.pair_stitched_edges(f[stitched, rep.STITCH_TAG]):
-        a, b = stitched[i], stitched[j]
-        if np.linalg.norm(f[a, rep.STITCH_TAG] - f[b, rep.STITCH_TAG]) > MAX_STITCH_TAG_DISTANCE_CM:
-            continue
-        tag = (f[a, rep.STITCH_TAG] + f[b, rep.STITCH_TAG]) / 2
-        reverse = 1.0 if f[a, rep.STITCH_REVERSE] + f[b, rep.STITCH_REVERSE] > 0 else -1.0
-        f[[a, b], rep.STITCH_TAG] = tag
-        f[[a, b], rep.STITCH_REVERSE] = reverse
-        paired[[a, b]] = True
+    pairs = np.array(rep.pair_stitched_edges(f[stitched, rep.STITCH_TAG]), dtype=np.int64).reshape(-1, 2)  # (P, 2)
+    a, b = stitched[pairs[:, 0]], stitched[pairs[:, 1]]  # (P,) rows of each pair's two edges
+    close = np.linalg.norm(f[a, rep.STITCH_TAG] - f[b, rep.STITCH_TAG], axis=1) <= MAX_STITCH_TAG_DISTANCE_CM  # (P,)
+    a, b = a[close], b[close]
+    tag = (f[a, rep.STITCH_TAG] + f[b, rep.STITCH_TAG]) / 2  # (P', 3)
+    reverse = np.where(f[a, rep.STITCH_REVERSE] + f[b, rep.STITCH_REVERSE] > 0, 1.0, -1.0)  # (P',)
+    for rows in (a, b):
+        f[rows, rep.STITCH_TAG] = tag
+        f[rows, rep.STITCH_REVERSE] = reverse
+        paired[rows] = True
     unpaired = [int(k) for k in stitched if not paired[k]]
     if unpaired:
         f[unpaired, rep.STITCH_MASK] = -1.0

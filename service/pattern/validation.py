@@ -7,8 +7,9 @@ edge at most once.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from functools import lru_cache
+from itertools import chain
 from typing import Any
 
 import numpy as np
@@ -36,18 +37,8 @@ class Problem:
 
 
 def _finite(values) -> bool:
-    return bool(np.isfinite(np.asarray(values, dtype=np.float64)).all())
-
-
-@lru_cache(maxsize=512)
-def _segment_pairs(m: int) -> tuple[np.ndarray, np.ndarray]:
-    """(i, j), i < j, of the non-adjacent segment pairs of a closed polygon of m points; cached read-only."""
-    i, j = np.triu_indices(m, k=2)
-    keep = ~((i == 0) & (j == m - 1))  # the last segment touches the first
-    i, j = i[keep], j[keep]
-    i.setflags(write=False)
-    j.setflags(write=False)
-    return i, j
+    """Whether every number of a flat sequence is finite (plain floats: numpy costs more than it saves here)."""
+    return all(map(math.isfinite, values))
 
 
 def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
@@ -56,20 +47,32 @@ def self_intersections(points: np.ndarray) -> list[tuple[int, int]]:
 
 
 def self_intersections_of(outlines: list[np.ndarray]) -> list[list[tuple[int, int]]]:
-    """`self_intersections` of several closed polygons (M_k, 2) at once: one vectorized pass over all their pairs."""
+    """`self_intersections` of several closed polygons (M_k, 2) at once: one vectorized pass over all of them.
+
+    The candidate pairs come from a sweep along x (segments sorted by their left end, each paired with the
+    later ones that start before it ends), so most of the M^2 / 2 pairs of a long outline are never formed;
+    then the exact bounding-box and orientation tests. Pairs are listed in order, (i, j) with i < j."""
     if not outlines:
         return []
-    sizes = [len(points) for points in outlines]
+    sizes = np.array([len(points) for points in outlines])
     offsets = np.concatenate([[0], np.cumsum(sizes)])  # (K + 1,) first point of each outline
-    a = np.concatenate(outlines)  # (sum M, 2) segment starts
-    b = np.concatenate([np.roll(points, -1, axis=0) for points in outlines])  # (sum M, 2) segment ends
-    pairs = [_segment_pairs(m) for m in sizes]
-    i = np.concatenate([pi + off for (pi, _), off in zip(pairs, offsets)])  # (P,) global segment indices
-    j = np.concatenate([pj + off for (_, pj), off in zip(pairs, offsets)])
-    # Bounding boxes first: most pairs are far apart.
-    lo, hi = np.minimum(a, b), np.maximum(a, b)  # (sum M, 2)
-    near = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
-    i, j = i[near], j[near]
+    a = np.concatenate(outlines)  # (S, 2) segment starts, S = sum M
+    b = np.concatenate([q for points in outlines for q in (points[1:], points[:1])])  # (S, 2) segment ends
+    lo, hi = np.minimum(a, b), np.maximum(a, b)  # (S, 2)
+    owner = np.repeat(np.arange(len(outlines)), sizes)  # (S,) the outline of each segment
+    # Sort by (outline, left end): shifting each outline right by its number of widths keeps them apart.
+    width = float(hi[:, 0].max() - lo[:, 0].min()) + 1.0
+    key = lo[:, 0] + owner * width  # (S,)
+    order = np.argsort(key, kind="stable")
+    ends = np.searchsorted(key[order], (hi[:, 0] + owner * width)[order], side="right")  # (S,) past the last overlapping start
+    counts = np.maximum(ends - np.arange(len(order)) - 1, 0)  # (S,) later segments that start before this one ends
+    first = np.repeat(np.arange(len(order)), counts)  # (P,) positions in `order`
+    later = first + 1 + np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    i, j = np.minimum(order[first], order[later]), np.maximum(order[first], order[later])  # (P,) segment indices
+    m, start = sizes[owner[i]], offsets[owner[i]]
+    adjacent = (j == i + 1) | ((i == start) & (j == start + m - 1))  # neighbours share a point
+    keep = ~adjacent & np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    i, j = i[keep], j[keep]
 
     def orient(p, q, r):
         return (q[:, 0] - p[:, 0]) * (r[:, 1] - p[:, 1]) - (q[:, 1] - p[:, 1]) * (r[:, 0] - p[:, 0])
@@ -78,9 +81,10 @@ def self_intersections_of(outlines: list[np.ndarray]) -> list[list[tuple[int, in
     d3, d4 = orient(a[j], b[j], a[i]), orient(a[j], b[j], b[i])
     cross = (d1 * d2 < 0) & (d3 * d4 < 0)
     i, j = i[cross], j[cross]
-    owner = np.searchsorted(offsets, i, side="right") - 1  # (C,) the outline of each crossing pair
+    in_order = np.lexsort((j, i))
+    i, j = i[in_order], j[in_order]
     found: list[list[tuple[int, int]]] = [[] for _ in outlines]
-    for k, si, sj in zip(owner.tolist(), i.tolist(), j.tolist()):
+    for k, si, sj in zip(owner[i].tolist(), i.tolist(), j.tolist()):
         found[k].append((si - int(offsets[k]), sj - int(offsets[k])))
     return found
 
@@ -119,7 +123,7 @@ def _panel_structure_problems(name: str, panel: Panel) -> list[Problem]:
     problems: list[Problem] = []
     if not (_finite(panel.translation) and _finite(panel.rotation)):
         problems.append(Problem(where, "translation and rotation must be finite numbers"))
-    if panel.vertices and not _finite(panel.vertices):
+    if panel.vertices and not _finite(chain.from_iterable(panel.vertices)):
         problems.append(Problem(f"{where}.vertices", "vertex coordinates must be finite numbers"))
     if len(panel.edges) < 3:
         problems.append(Problem(f"{where}.edges", f"a panel needs at least 3 edges, it has {len(panel.edges)}"))
@@ -143,17 +147,17 @@ def _panel_structure_problems(name: str, panel: Panel) -> list[Problem]:
     if len(used) != len(edges):
         problems.append(Problem(f"{where}.edges", "the edges must visit each vertex of the loop exactly once"))
 
-    vertices = np.asarray(panel.vertices, dtype=np.float64)
+    vertices = panel.vertices
     for k, edge in enumerate(edges):
-        start, end = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
-        chord = float(np.hypot(*(end - start)))
+        (x0, y0), (x1, y1) = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
+        chord = math.hypot(x1 - x0, y1 - y0)
         at = f"{where}.edges.{k}"
         if chord < MIN_EDGE_LENGTH_CM:
             problems.append(Problem(at, f"zero-length edge ({chord:.2g} cm)"))
         c = edge.curvature
         if c is None:
             continue
-        if not _finite(c.params[0] if c.type == "circle" else c.params):
+        if not _finite([c.params[0]] if c.type == "circle" else chain.from_iterable(c.params)):
             problems.append(Problem(f"{at}.curvature", "curvature parameters must be finite numbers"))
         elif c.type == "circle":
             radius = c.params[0]
