@@ -53,7 +53,7 @@ FLATS: list[tuple[str, dict]] = [
     ("t-shirt", _expected("top", sleeves=True)),
     ("tank top", _expected("top")),
     ("hoodie", _expected("top", sleeves=True, hood=True)),
-    ("shirt dress", _expected("dress", sleeves=True)),  # a knee-length shirt: GarmentCode's shirt dress, no bottom
+    ("shirt dress", _expected("dress", sleeves=True, bottom="skirt")),  # a knee-length shirt, belted: a skirt below the belt
     ("a-line skirt", _expected("skirt", bottom="skirt")),
     ("pencil skirt", _expected("skirt", bottom="skirt")),
     ("tiered skirt", _expected("skirt", bottom="skirt")),

@@ -1,5 +1,6 @@
 """Test flats (benchmarks/flats.py): fashion flats drawn in several hands, each a usable sketch for the model."""
 
+import dataclasses
 import importlib.util
 import itertools
 import sys
@@ -117,6 +118,10 @@ def test_a_generated_pattern_is_scored_in_the_schemas_terms():
     strapless = GarmentAttributes(kind="dress", top="fitted shirt", bottom="circle skirt", sleeve_length="sleeveless",
                                   left_sleeve_length="sleeveless", hood=False, strapless=True)
     assert checked_properties(strapless) == dict(flats.FLATS)["strapless dress"]
+    # A dress shows a skirt below the waist, cut in one with the bodice (a long shirt) or sewn to it.
+    long_shirt = GarmentAttributes(kind="dress", top="shirt", bottom="none", sleeve_length="short", left_sleeve_length="short", hood=False)
+    sewn_skirt = dataclasses.replace(long_shirt, bottom="straight skirt")
+    assert checked_properties(long_shirt) == checked_properties(sewn_skirt) == dict(flats.FLATS)["shirt dress"]
     unreadable_bottom = GarmentAttributes(kind=None, top="none", bottom=None)
     assert checked_properties(unreadable_bottom)["bottom"] == "unknown"
 

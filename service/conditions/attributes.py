@@ -810,8 +810,12 @@ def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> li
 
 def recognition_properties(a: GarmentAttributes) -> dict[str, Any]:
     """The four properties a sketch-recognition check scores: kind, sleeves or not, hood or not (unknown counts as
-    none), and the bottom as "pants", "skirt", None (no bottom) or "unknown" (it could not be read)."""
+    none), and what is seen below the waist: "pants", "skirt", None (nothing: a top) or "unknown" (it could not be
+    read). A dress shows a skirt whether it is cut in one with the bodice (GarmentCode's long shirt) or sewn to it
+    at the waist; which of the two it is cannot be told from a drawing with a belt, and is not scored."""
     found = defining_properties(a)
     bottom = found.get("bottom", "unknown")
+    if a.kind == "dress" and bottom == NONE:
+        bottom = "skirt"
     return {"kind": a.kind, "sleeves": bool(found.get("sleeves", False)), "hood": bool(found.get("hood", False)),
             "bottom": None if bottom == NONE else bottom}
