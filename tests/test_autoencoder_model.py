@@ -118,3 +118,25 @@ def test_int8_decoder_quantizes_the_blocks_keeps_the_head_float_and_stays_close(
     exact, quantized = run(decoder_path), run(int8_path)
     assert quantized.shape == exact.shape
     assert np.abs(quantized - exact).max() < 0.05 * np.abs(exact).max()
+
+
+def test_export_writes_the_int8_decoder_the_runtime_loads_and_requantize_repeats_it(tmp_path):
+    from model_export.ae.export import DECODER_FILE, DECODER_INT8_FILE, export_autoencoder, requantize_decoder
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+    from service.inference.models import read_manifest, write_manifest
+    from service.pattern.representation import encode_pattern
+    from service.pattern.spec import parse_specification
+
+    _write_samples(tmp_path / "data", 4)
+    train(_tiny_config(tmp_path, tmp_path / "data", 2))
+    models = tmp_path / "models"
+    models.mkdir()
+    write_manifest({"models": {}}, models)
+    entry = export_autoencoder(tmp_path / "run" / "ckpt.pt", models)
+    assert entry["files"]["decoder"]["path"] == DECODER_INT8_FILE and entry["files"]["decoder_float"]["path"] == DECODER_FILE
+    runtime = PatternAutoEncoderRuntime(models)  # checks every file's sha256
+    features = encode_pattern(parse_specification(make_skirt_document())).edge_features[None]
+    assert runtime.decode_outputs(runtime.quantize(runtime.encode_features(features))).shape == features.shape
+    again = requantize_decoder(models)
+    assert again["files"] == entry["files"]  # the same bytes from the same float decoder
+    assert read_manifest(models)["models"][runtime.name]["files"] == entry["files"]
