@@ -140,3 +140,30 @@ def test_export_writes_the_int8_decoder_the_runtime_loads_and_requantize_repeats
     again = requantize_decoder(models)
     assert again["files"] == entry["files"]  # the same bytes from the same float decoder
     assert read_manifest(models)["models"][runtime.name]["files"] == entry["files"]
+
+
+def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(tmp_path):
+    from model_export.ae.export import export_autoencoder, installed_autoencoder
+    from service.inference.models import write_manifest
+
+    _write_samples(tmp_path / "data", 4)
+    train(_tiny_config(tmp_path, tmp_path / "data", 2))
+    models = tmp_path / "models"
+    models.mkdir()
+    write_manifest({"models": {}}, models)
+    export_autoencoder(tmp_path / "run" / "ckpt.pt", models)
+    start, stats = installed_autoencoder(models)
+    original = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["model"]
+    for name, value in start.state_dict().items():  # the ONNX files give back the checkpoint's weights
+        assert torch.allclose(value, original[name], atol=1e-7), name
+
+    (tmp_path / "fine").mkdir()
+    config = _tiny_config(tmp_path / "fine", tmp_path / "data", 3)
+    config.init_from_models, config.freeze_encoder = str(models), True
+    train(config)
+    tuned = torch.load(tmp_path / "fine" / "run" / "ckpt.pt", weights_only=False)
+    assert tuned["stats"] == stats.to_json()  # the installed statistics, not new ones
+    encoder = {k: v for k, v in tuned["model"].items() if k.startswith("encoder.")}
+    decoder = {k: v for k, v in tuned["model"].items() if k.startswith("decoder.")}
+    assert all(torch.equal(v, start.state_dict()[k]) for k, v in encoder.items())
+    assert any(not torch.equal(v, start.state_dict()[k]) for k, v in decoder.items())

@@ -145,6 +145,40 @@ def parity(model: PatternAutoEncoder, encoder_path: str | Path, decoder_path: st
     }
 
 
+def load_onnx_weights(module: torch.nn.Module, onnx_path: str | Path, prefix: str = "") -> None:
+    """Set a module's parameters from the ONNX file it was exported from (the training checkpoint is not
+    committed; the ONNX files are). `torch.onnx.export` keeps the names of biases, norms, embeddings and the
+    attention's output projection (`prefix` + the parameter's name), and stores every other Linear weight and
+    the attention's input projection transposed, as an unnamed MatMul constant, in forward order: the order in
+    which `named_parameters` lists them. Shapes are checked one by one; callers check parity as well."""
+    import onnx
+    from onnx import numpy_helper
+
+    graph = onnx.load(str(onnx_path)).graph
+    values = {init.name: numpy_helper.to_array(init) for init in graph.initializer}
+    products = [values[node.input[1]] for node in graph.node if node.op_type == "MatMul" and node.input[1] in values]
+    named = [(name, parameter) for name, parameter in module.named_parameters() if prefix + name in values]
+    unnamed = [(name, parameter) for name, parameter in module.named_parameters() if prefix + name not in values]
+    if len(unnamed) != len(products):
+        raise ValueError(f"{onnx_path}: {len(products)} weight products for {len(unnamed)} unnamed parameters")
+    state = {name: values[prefix + name] for name, _ in named}
+    state.update({name: weight.T for (name, _), weight in zip(unnamed, products)})
+    for name, parameter in module.named_parameters():
+        if tuple(state[name].shape) != tuple(parameter.shape):
+            raise ValueError(f"{onnx_path}: {name} is {tuple(state[name].shape)} there, {tuple(parameter.shape)} here")
+    module.load_state_dict({name: torch.from_numpy(np.array(value, dtype=np.float32)) for name, value in state.items()})
+
+
+def installed_autoencoder(model_dir: str | Path = MODEL_DIR) -> tuple[PatternAutoEncoder, FeatureStatistics]:
+    """The installed auto-encoder as a torch model (from its float ONNX files) with its statistics."""
+    entry = read_manifest(model_dir)["models"][AUTOENCODER]
+    files = entry["files"]
+    model = PatternAutoEncoder(AutoEncoderConfig(**entry["model_config"])).eval()
+    load_onnx_weights(model.encoder, Path(model_dir) / files["encoder"]["path"], prefix="encoder.")
+    load_onnx_weights(model.decoder, Path(model_dir) / files.get("decoder_float", files["decoder"])["path"])
+    return model, FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
+
+
 def write_metrics(model_dir: str | Path, metrics: dict) -> None:
     manifest = read_manifest(model_dir)
     manifest["models"][AUTOENCODER]["metrics"] = metrics

@@ -5,6 +5,10 @@
 The config file names a handful of values (below); `out_dir` gets `ckpt.pt` (model, optimizer, step,
 config, history, statistics), which a rerun resumes from. Training stops at `max_steps` or after
 `max_minutes`, whichever comes first, and ends with a summary line.
+
+`init_from_models` starts from an installed auto-encoder (its ONNX files and statistics, e.g. service/models)
+instead of random weights, and `freeze_encoder` trains the decoder alone: the latent codes stay exactly what
+they were, so the generator trained on them stays valid while the decoder learns to read them more precisely.
 """
 
 from __future__ import annotations
@@ -45,6 +49,8 @@ class TrainConfig:
     seed: int = 0
     limit_samples: int = 0  # > 0: use only the first N samples (tests)
     plot_path: str = "docs/ae_training.png"
+    init_from_models: str = ""  # a model dir: start from its installed auto-encoder (weights and statistics)
+    freeze_encoder: bool = False  # train the decoder only: the codes, and the generator's latent space, stay
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
@@ -153,14 +159,28 @@ def train(cfg: TrainConfig) -> dict:
     raw_val, val_ids, skipped_val = encode_samples(val_samples)
 
     resume = torch.load(ckpt_path, weights_only=False) if ckpt_path.exists() else None
-    stats = FeatureStatistics.from_json(resume["stats"]) if resume else compute_statistics(list(raw_train))
+    installed = None
+    if cfg.init_from_models and not resume:
+        from model_export.ae.export import installed_autoencoder
+
+        installed = installed_autoencoder(cfg.init_from_models)  # (model, statistics)
+    if resume:
+        stats = FeatureStatistics.from_json(resume["stats"])
+    else:
+        stats = installed[1] if installed else compute_statistics(list(raw_train))
     train_split = prepare_split(raw_train, train_ids, stats)
     val_split = prepare_split(raw_val, val_ids, stats)
     vector_std = torch.tensor(stats.std[0:2], dtype=torch.float32)
 
-    model_cfg = AutoEncoderConfig(**resume["model_config"]) if resume else cfg.model_config()
-    model = PatternAutoEncoder(model_cfg)
-    optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    if resume:
+        model_cfg = AutoEncoderConfig(**resume["model_config"])
+    else:
+        model_cfg = installed[0].cfg if installed else cfg.model_config()
+    model = installed[0] if installed else PatternAutoEncoder(model_cfg)
+    if cfg.freeze_encoder:
+        model.encoder.requires_grad_(False)
+    trained = [p for p in model.parameters() if p.requires_grad]
+    optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, [], 0.0
     if resume:
         model.load_state_dict(resume["model"])
@@ -189,7 +209,7 @@ def train(cfg: TrainConfig) -> dict:
         losses = autoencoder_losses(pred, x, pairs, vector_std, cfg.loss_weights)
         optimizer.zero_grad(set_to_none=True)
         losses["loss"].backward()
-        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+        torch.nn.utils.clip_grad_norm_(trained, 1.0)
         optimizer.step()
         step += 1
         for key, value in losses.items():
