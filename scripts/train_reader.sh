@@ -2,8 +2,7 @@
 # The sketch reader's data and training (resumable: rerun to continue), logging to runs/*.log:
 # the shared samples with the engine's body-varied pairs (runs/combined, scripts/engine_data.sh), plus every design
 # with an upper garment re-made on one more sampled body (hoods and tops are few), each drawn 4 times as worn
-# and once laid flat, and hoodies (the data's own sleeved tops with a hood are 34) made from the first 1,400 designs
-# by the engine's `hooded-top` variant; then `sewingldm train reader` with two seeds, exported as one ensemble to service/models/.
+# and once laid flat; then `sewingldm train reader` with two seeds, exported as one ensemble to service/models/.
 set -e
 cd "$(dirname "$0")/.."  # the repository root
 SRC="${GARMENTCODEDATA:-../shared/data/garmentcodedata}"
@@ -23,12 +22,8 @@ for sample in find_samples(src):
 PY
   .venv/bin/sewingldm engine sample --designs runs/top_designs --bodies 1 --seed 11 --out runs/engine_tops > runs/engine_tops.log 2>&1
 fi
-if [ ! -d runs/engine_hoodies ]; then
-  .venv/bin/sewingldm engine sample --designs "$SRC" --limit 1400 --bodies 1 --seed 13 --variant hooded-top --out runs/engine_hoodies > runs/engine_hoodies.log 2>&1
-fi
 [ -f runs/reader_base/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/combined --out runs/reader_base --variants 4 > runs/reader_base.log 2>&1
 [ -f runs/reader_tops/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/engine_tops --out runs/reader_tops --variants 4 > runs/reader_tops.log 2>&1
-[ -f runs/reader_hoodies/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/engine_hoodies --out runs/reader_hoodies --variants 4 > runs/reader_hoodies.log 2>&1
 .venv/bin/sewingldm train reader --config model_export/configs/reader.yaml >> runs/reader_train.log 2>&1
 .venv/bin/sewingldm train reader --config model_export/configs/reader_seed1.yaml >> runs/reader_s1_train.log 2>&1
 .venv/bin/sewingldm export reader --ckpt runs/reader/ckpt.pt,runs/reader_s1/ckpt.pt

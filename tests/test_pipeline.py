@@ -64,3 +64,25 @@ def test_redraws_from_the_third_on_follow_the_conditions_more_strongly():
 
     assert [attempt_guidance(3.0, k) for k in range(6)] == [3.0, 3.0, 4.5, 6.0, 6.0, 6.0]
     assert attempt_guidance(0.0, 5) == 0.0 and attempt_guidance(MAX_GUIDANCE, 4) == MAX_GUIDANCE
+
+
+def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypatch):
+    from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch
+    from service.inference.pipeline import MAX_GENERATION_ATTEMPTS, TEXT_ONLY_FROM_ATTEMPT
+    from conftest import make_skirt_document
+
+    checked, _ = generators
+    sketch = preprocess_sketch(draw_sketch(parse_specification(make_skirt_document()), "front", StrokeStyle(width_px=3)))
+    seen = []  # (attempt, whether the sketch conditions it)
+    original = checked._latents_for
+
+    def spy(feeds, request, indices, attempts, guidance):
+        seen.append((attempts[0], float(feeds[0]["sketch_present"][0])))
+        return original(feeds, request, indices, attempts, guidance)
+
+    monkeypatch.setattr(checked, "_latents_for", spy)
+    # A skirt drawn, a hooded top asked for: every draw contradicts one of them, so all attempts run.
+    checked.generate(GenerationRequest(prompt="a hip-length shirt with long sleeves and a hood", sketch_front=sketch, seed=0, steps=4))
+    assert [a for a, _ in seen] == list(range(len(seen))) and len(seen) > TEXT_ONLY_FROM_ATTEMPT
+    assert all(present == (1.0 if attempt < TEXT_ONLY_FROM_ATTEMPT else 0.0) for attempt, present in seen)
+    assert len(seen) <= MAX_GENERATION_ATTEMPTS

@@ -2,7 +2,7 @@
 # The sketch reader (model_export/reader/): five strided convolutions (32-64-96-128-192) and a 256-wide MLP
 # over all heads, trained on front drawings of the draped training garments, four styles each, half of
 # them fashion flats (`sewingldm reader build`).
-data_dirs: ["runs/reader_base", "runs/reader_tops", "runs/reader_hoodies"]
+data_dirs: ["runs/reader_base", "runs/reader_tops"]
 out_dir: runs/reader_s1
 batch_size: 64
 learning_rate: 0.002

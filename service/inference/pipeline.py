@@ -5,7 +5,7 @@ The HTTP route builds a `GenerationRequest` and calls `PatternGenerator.generate
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -50,6 +50,10 @@ DIFFUSION = "pattern-diffusion"
 # garment asked for (`attributes.contradictions`: a skirt for "pants", no hood for "a hoodie"); after the last
 # attempt the valid draw with the fewest contradictions is returned.
 MAX_GENERATION_ATTEMPTS = 6
+# From this attempt on, a request's sketch is left out (the denoiser was trained to work without it: sketches
+# were dropped a quarter of the time) and the prompt alone is followed: a sketch whose draws keep missing the
+# garment it shows pulls the denoiser off it, while the prompt, the user's or the sketch reader's, names it.
+TEXT_ONLY_FROM_ATTEMPT = 3
 
 
 def attempt_guidance(guidance: float, attempt: int) -> float:
@@ -222,12 +226,16 @@ class PatternGenerator:
         lengths = BodyLengths.from_measurements(complete_measurements(request.body))
         best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
+        text_feeds = feeds
+        if prompt and requested is not None and request.sketch_front is not None:
+            text_feeds = self.condition_feeds(replace(request, sketch_front=None, sketch_back=None), prompt)
         for attempt in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
             if not pending:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
-            latents = self._latents_for(feeds, request, pending, [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
+            latents = self._latents_for(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
+                                        [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
             for i, latent in zip(pending, latents):
                 decoded = self.autoencoder.decode_latent(latent)
                 if not decoded.valid:
