@@ -120,19 +120,27 @@ def test_int8_decoder_quantizes_the_blocks_keeps_the_head_float_and_stays_close(
     assert np.abs(quantized - exact).max() < 0.05 * np.abs(exact).max()
 
 
-def test_export_writes_the_int8_decoder_the_runtime_loads_and_requantize_repeats_it(tmp_path):
-    from model_export.ae.export import DECODER_FILE, DECODER_INT8_FILE, export_autoencoder, requantize_decoder
-    from service.inference.autoencoder import PatternAutoEncoderRuntime
-    from service.inference.models import read_manifest, write_manifest
-    from service.pattern.representation import encode_pattern
-    from service.pattern.spec import parse_specification
+def _export_tiny_trained(tmp_path):
+    """A tiny auto-encoder trained 2 steps into tmp_path/run and exported into tmp_path/models: (models, entry)."""
+    from model_export.ae.export import export_autoencoder
+    from service.inference.models import write_manifest
 
     _write_samples(tmp_path / "data", 4)
     train(_tiny_config(tmp_path, tmp_path / "data", 2))
     models = tmp_path / "models"
     models.mkdir()
     write_manifest({"models": {}}, models)
-    entry = export_autoencoder(tmp_path / "run" / "ckpt.pt", models)
+    return models, export_autoencoder(tmp_path / "run" / "ckpt.pt", models)
+
+
+def test_export_writes_the_int8_decoder_the_runtime_loads_and_requantize_repeats_it(tmp_path):
+    from model_export.ae.export import DECODER_FILE, DECODER_INT8_FILE, requantize_decoder
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+    from service.inference.models import read_manifest
+    from service.pattern.representation import encode_pattern
+    from service.pattern.spec import parse_specification
+
+    models, entry = _export_tiny_trained(tmp_path)
     assert entry["files"]["decoder"]["path"] == DECODER_INT8_FILE and entry["files"]["decoder_float"]["path"] == DECODER_FILE
     runtime = PatternAutoEncoderRuntime(models)  # checks every file's sha256
     features = encode_pattern(parse_specification(make_skirt_document())).edge_features[None]
@@ -143,15 +151,9 @@ def test_export_writes_the_int8_decoder_the_runtime_loads_and_requantize_repeats
 
 
 def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(tmp_path):
-    from model_export.ae.export import export_autoencoder, installed_autoencoder
-    from service.inference.models import write_manifest
+    from model_export.ae.export import installed_autoencoder
 
-    _write_samples(tmp_path / "data", 4)
-    train(_tiny_config(tmp_path, tmp_path / "data", 2))
-    models = tmp_path / "models"
-    models.mkdir()
-    write_manifest({"models": {}}, models)
-    export_autoencoder(tmp_path / "run" / "ckpt.pt", models)
+    models, _ = _export_tiny_trained(tmp_path)
     start, stats = installed_autoencoder(models)
     original = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["model"]
     for name, value in start.state_dict().items():  # the ONNX files give back the checkpoint's weights
