@@ -16,8 +16,9 @@ from service.pattern.standardization import FeatureStatistics
 
 ENCODER_FILE, DECODER_FILE, STATS_FILE = "ae_encoder.onnx", "ae_decoder.onnx", "ae_statistics.json"
 DECODER_INT8_FILE = "ae_decoder_int8.onnx"
-# The decoder's output head stays float: the flags are read by sign and the stitch tags by distance, and int8
-# there cost 0.1 cm of Panel L2 and 40% of Stitch Acc (per-tensor) in the measurements of docs/benchmarks.md.
+# The decoder's output head stays float: quantizing it as well cost 0.008 cm of Panel L2 and saved no time, and
+# one scale per tensor everywhere cost 43 points of Stitch Acc (flags are read by sign, stitch tags by distance;
+# docs/results.md).
 FLOAT_HEAD_PREFIX = "/to_edges/"
 
 
@@ -62,7 +63,7 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, P
 def quantize_decoder(float_path: str | Path, out_path: str | Path) -> Path:
     """The decoder with int8 weights (one scale per output channel) and dynamically quantized activations in
     its blocks, its output head float: about half the decoder's time on this CPU, with Panel L2 and Stitch Acc
-    within 0.01 cm and 0.01 points of the float decoder's (docs/benchmarks.md). The encoder stays float, so
+    within 0.01 cm and 0.01 points of the float decoder's (docs/results.md). The encoder stays float, so
     that its codes are exactly torch's."""
     import onnx
     from onnxruntime.quantization import QuantType, quantize_dynamic

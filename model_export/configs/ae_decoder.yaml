@@ -1,4 +1,4 @@
-# Decoder fine-tune of the shipped auto-encoder (1.0.0 -> 1.1.0): start from the installed ONNX files and
+# A decoder fine-tune of the shipped auto-encoder (an experiment): start from the installed ONNX files and
 # statistics, freeze the encoder (the codes, and so the generator's latent space, stay exactly as they are),
 # and train the decoder on the real samples plus the garment engine's body-varied re-makes of them
 # (runs/engine_bodies, scripts/engine_data.sh): three times the patterns the decoder first saw.
