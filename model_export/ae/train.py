@@ -159,15 +159,15 @@ def train(cfg: TrainConfig) -> dict:
     raw_val, val_ids, skipped_val = encode_samples(val_samples)
 
     resume = torch.load(ckpt_path, weights_only=False) if ckpt_path.exists() else None
-    installed = None
+    start_model, start_stats = None, None  # an installed auto-encoder to start from (init_from_models)
     if cfg.init_from_models and not resume:
         from model_export.ae.export import installed_autoencoder
 
-        installed = installed_autoencoder(cfg.init_from_models)  # (model, statistics)
+        start_model, start_stats = installed_autoencoder(cfg.init_from_models)
     if resume:
         stats = FeatureStatistics.from_json(resume["stats"])
     else:
-        stats = installed[1] if installed else compute_statistics(list(raw_train))
+        stats = start_stats if start_stats is not None else compute_statistics(list(raw_train))
     train_split = prepare_split(raw_train, train_ids, stats)
     val_split = prepare_split(raw_val, val_ids, stats)
     vector_std = torch.tensor(stats.std[0:2], dtype=torch.float32)
@@ -175,8 +175,8 @@ def train(cfg: TrainConfig) -> dict:
     if resume:
         model_cfg = AutoEncoderConfig(**resume["model_config"])
     else:
-        model_cfg = installed[0].cfg if installed else cfg.model_config()
-    model = installed[0] if installed else PatternAutoEncoder(model_cfg)
+        model_cfg = start_model.cfg if start_model is not None else cfg.model_config()
+    model = start_model if start_model is not None else PatternAutoEncoder(model_cfg)
     if cfg.freeze_encoder:
         model.encoder.requires_grad_(False)
     trained = [p for p in model.parameters() if p.requires_grad]
