@@ -104,10 +104,10 @@ def cmd_export(args) -> int:
         print(f"exported {entry['name']} {entry['version']} (conditions {','.join(entry['conditions'])}): "
               f"sampler parity torch vs onnx {entry['parity_max_abs']:.2e}")
         return 0
-    from model_export.ae.export import export_autoencoder, requantize_decoder
+    from model_export.ae.export import export_autoencoder, requantize
 
     if args.requantize:
-        entry = requantize_decoder(args.model_dir)
+        entry = requantize(args.model_dir)
     else:
         entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, args.version)
     print(f"exported {entry['name']} {entry['version']}: latent {entry['latent_shape']}, files "
@@ -187,7 +187,7 @@ def register(commands) -> None:
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default="1.0.0")
     p.add_argument("--requantize", action="store_true",
-                   help="ae: quantize the installed float decoder to int8 again, without a checkpoint")
+                   help="ae: quantize the installed float encoder and decoder to int8 again, without a checkpoint")
     p.set_defaults(run=cmd_export)
 
     p = commands.add_parser("evaluate", help="evaluate a shipped model on a GarmentCodeData-layout folder")

@@ -10,6 +10,7 @@ worker at startup (the lifespan) into `app.state`; routes reach them through dep
 
 from __future__ import annotations
 
+import gc
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
@@ -49,6 +50,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @asynccontextmanager
     async def lifespan(app: FastAPI):
         app.state.models = load_models(settings)
+        # What the models and imports allocated lives as long as the worker: out of the garbage collector's
+        # scans, so that a full collection (tens of ms with them, now and then) does not land in a request.
+        gc.collect()
+        gc.freeze()
         app.state.admission = Admission(settings.max_concurrency, settings.queue_size, settings.retry_after_s)
         try:
             yield

@@ -6,7 +6,7 @@ import torch
 import yaml
 
 from conftest import make_skirt_document
-from model_export.ae.export import FLOAT_HEAD_PREFIX, export_onnx, parity, quantize_decoder
+from model_export.ae.export import ENCODER_FLOAT_PREFIXES, FLOAT_HEAD_PREFIX, export_onnx, parity, quantize_decoder, quantize_encoder
 from model_export.ae.losses import autoencoder_losses
 from model_export.ae.model import AE_Tiny, PatternAutoEncoder, fsq
 from model_export.ae.train import TrainConfig, stitch_pair_rows, train
@@ -120,6 +120,27 @@ def test_int8_decoder_quantizes_the_blocks_keeps_the_head_float_and_stays_close(
     assert np.abs(quantized - exact).max() < 0.05 * np.abs(exact).max()
 
 
+def test_int8_encoder_quantizes_the_blocks_keeps_embedding_and_latent_projection_float(tmp_path):
+    import onnx
+    import onnxruntime as ort
+
+    torch.manual_seed(0)
+    model = PatternAutoEncoder(AE_Tiny()).eval()
+    encoder_path, _ = export_onnx(model, tmp_path)
+    int8_path = quantize_encoder(encoder_path, tmp_path / "int8.onnx")
+    graph = onnx.load(str(int8_path)).graph
+    weights = {init.name for init in graph.initializer}
+    float_weight_products = [n.name for n in graph.node if n.op_type in ("MatMul", "Gemm") and n.input[1] in weights]
+    assert any(n.op_type == "MatMulInteger" for n in graph.node)
+    assert {prefix for prefix in ENCODER_FLOAT_PREFIXES if any(name.startswith(prefix) for name in float_weight_products)} \
+        == set(ENCODER_FLOAT_PREFIXES)
+    assert all(name.startswith(ENCODER_FLOAT_PREFIXES) for name in float_weight_products)
+    x, _, _ = _skirt_batch()
+    run = lambda path: ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"edge_features": x.numpy()})[0]  # noqa: E731
+    exact, quantized = run(encoder_path), run(int8_path)
+    assert quantized.shape == exact.shape and np.abs(quantized - exact).max() < 0.05  # bounded values in [-1, 1]
+
+
 def _export_tiny_trained(tmp_path):
     """A tiny auto-encoder trained 2 steps into tmp_path/run and exported into tmp_path/models: (models, entry)."""
     from model_export.ae.export import export_autoencoder
@@ -133,19 +154,31 @@ def _export_tiny_trained(tmp_path):
     return models, export_autoencoder(tmp_path / "run" / "ckpt.pt", models)
 
 
-def test_export_writes_the_int8_decoder_the_runtime_loads_and_requantize_repeats_it(tmp_path):
-    from model_export.ae.export import DECODER_FILE, DECODER_INT8_FILE, requantize_decoder
+def test_export_writes_the_int8_networks_the_runtime_loads_and_requantize_repeats_them(tmp_path):
+    from model_export.ae.export import DECODER_FILE, DECODER_INT8_FILE, ENCODER_FILE, ENCODER_INT8_FILE, load_checkpoint, requantize
     from service.inference.autoencoder import PatternAutoEncoderRuntime
     from service.inference.models import read_manifest
     from service.pattern.representation import encode_pattern
     from service.pattern.spec import parse_specification
 
     models, entry = _export_tiny_trained(tmp_path)
-    assert entry["files"]["decoder"]["path"] == DECODER_INT8_FILE and entry["files"]["decoder_float"]["path"] == DECODER_FILE
+    files = entry["files"]
+    assert files["decoder"]["path"] == DECODER_INT8_FILE and files["decoder_float"]["path"] == DECODER_FILE
+    assert files["encoder"]["path"] == ENCODER_INT8_FILE and files["encoder_float"]["path"] == ENCODER_FILE
     runtime = PatternAutoEncoderRuntime(models)  # checks every file's sha256
     features = encode_pattern(parse_specification(make_skirt_document())).edge_features[None]
     assert runtime.decode_outputs(runtime.quantize(runtime.encode_features(features))).shape == features.shape
-    again = requantize_decoder(models)
+    # The reference runtime runs the float files, whose codes are the checkpoint's own.
+    model, _ = load_checkpoint(tmp_path / "run" / "ckpt.pt")
+    reference = PatternAutoEncoderRuntime(models, reference=True)
+    x = standardize(features, reference.stats).astype(np.float32)
+    assert parity(model, models / ENCODER_FILE, models / DECODER_FILE, x)["codes_identical"]
+    import onnxruntime as ort
+
+    float_bounded = ort.InferenceSession(str(models / ENCODER_FILE), providers=["CPUExecutionProvider"]).run(None, {"edge_features": x})[0]
+    assert np.array_equal(reference.encode_features(features), float_bounded)
+    assert not np.array_equal(runtime.encode_features(features), float_bounded)  # the service runs the int8 file
+    again = requantize(models)
     assert again["files"] == entry["files"]  # the same bytes from the same float decoder
     assert read_manifest(models)["models"][runtime.name]["files"] == entry["files"]
 

@@ -15,11 +15,14 @@ from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics
 
 ENCODER_FILE, DECODER_FILE, STATS_FILE = "ae_encoder.onnx", "ae_decoder.onnx", "ae_statistics.json"
-DECODER_INT8_FILE = "ae_decoder_int8.onnx"
-# The decoder's output head stays float: quantizing it as well cost 0.008 cm of Panel L2 and saved no time, and
-# one scale per tensor everywhere cost 43 points of Stitch Acc (flags are read by sign, stitch tags by distance;
-# docs/results.md).
+ENCODER_INT8_FILE, DECODER_INT8_FILE = "ae_encoder_int8.onnx", "ae_decoder_int8.onnx"
+# What stays float in the int8 files. The decoder's output head: quantizing it as well cost 0.008 cm of Panel
+# L2 and saved no time, and one scale per tensor everywhere cost 43 points of Stitch Acc (flags are read by
+# sign, stitch tags by distance). The encoder's input embedding and its projection to the latent: with them
+# int8 too, 0.39% of the codes moved off the float encoder's (some by more than one level), with them float
+# 0.14% (each by one level, at a rounding boundary). docs/results.md has the figures.
 FLOAT_HEAD_PREFIX = "/to_edges/"
+ENCODER_FLOAT_PREFIXES = ("/encoder/panel_embed/", "/encoder/to_latent/")
 
 
 class BoundedEncoder(torch.nn.Module):
@@ -60,43 +63,61 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, P
     return encoder_path, decoder_path
 
 
-def quantize_decoder(float_path: str | Path, out_path: str | Path) -> Path:
-    """The decoder with int8 weights (one scale per output channel) and dynamically quantized activations in
-    its blocks, its output head float: about half the decoder's time on this CPU, with Panel L2 and Stitch Acc
-    within 0.01 cm and 0.01 points of the float decoder's (docs/results.md). The encoder stays float, so
-    that its codes are exactly torch's."""
+def quantize_blocks(float_path: str | Path, out_path: str | Path, float_prefixes: tuple[str, ...]) -> Path:
+    """A model with int8 weights (one scale per output channel) and dynamically quantized activations in its
+    weight products, except those whose node names start with one of `float_prefixes`: about half the time of
+    the auto-encoder's transformer blocks on this CPU (docs/results.md)."""
     import onnx
     from onnxruntime.quantization import QuantType, quantize_dynamic
 
     graph = onnx.load(str(float_path)).graph
-    head = [node.name for node in graph.node if node.op_type == "MatMul" and node.name.startswith(FLOAT_HEAD_PREFIX)]
-    quantize_dynamic(str(float_path), str(out_path), weight_type=QuantType.QInt8, per_channel=True, nodes_to_exclude=head)
+    kept = [node.name for node in graph.node if node.op_type in ("MatMul", "Gemm") and node.name.startswith(float_prefixes)]
+    quantize_dynamic(str(float_path), str(out_path), weight_type=QuantType.QInt8, per_channel=True, nodes_to_exclude=kept)
     return Path(out_path)
 
 
-def decoder_files(model_dir: str | Path) -> dict[str, dict]:
-    """The manifest's decoder files: the int8 decoder the service runs, quantized now from the float one,
-    which stays beside it as the reference that torch parity is checked on."""
-    float_path = Path(model_dir) / DECODER_FILE
-    int8_path = quantize_decoder(float_path, Path(model_dir) / DECODER_INT8_FILE)
-    return {role: {"path": path.name, "sha256": sha256_of(path)} for role, path in (("decoder", int8_path), ("decoder_float", float_path))}
+def quantize_decoder(float_path: str | Path, out_path: str | Path) -> Path:
+    """The decoder's blocks int8, its output head float: Panel L2 and Stitch Acc within 0.01 cm and 0.01 points."""
+    return quantize_blocks(float_path, out_path, (FLOAT_HEAD_PREFIX,))
 
 
-def requantize_decoder(model_dir: str | Path = MODEL_DIR) -> dict:
-    """Quantize the installed float decoder again and record both files in the manifest (no checkpoint needed)."""
+def quantize_encoder(float_path: str | Path, out_path: str | Path) -> Path:
+    """The encoder's blocks int8, its input embedding and latent projection float: 99.86% of the codes are the
+    float encoder's, the others one level away."""
+    return quantize_blocks(float_path, out_path, ENCODER_FLOAT_PREFIXES)
+
+
+def quantized_files(model_dir: str | Path) -> dict[str, dict]:
+    """The manifest's network files: the int8 encoder and decoder the service runs, quantized now from the
+    float ones, which stay beside them (`encoder_float`, `decoder_float`) as the reference: torch parity,
+    fine-tunes and the generator's training latents use them."""
+    model_dir = Path(model_dir)
+    files = {}
+    for role, float_name, int8_name, quantize in (("encoder", ENCODER_FILE, ENCODER_INT8_FILE, quantize_encoder),
+                                                  ("decoder", DECODER_FILE, DECODER_INT8_FILE, quantize_decoder)):
+        float_path = model_dir / float_name
+        int8_path = quantize(float_path, model_dir / int8_name)
+        files[role] = {"path": int8_path.name, "sha256": sha256_of(int8_path)}
+        files[f"{role}_float"] = {"path": float_path.name, "sha256": sha256_of(float_path)}
+    return files
+
+
+def requantize(model_dir: str | Path = MODEL_DIR) -> dict:
+    """Quantize the installed float encoder and decoder again and record all four files in the manifest (no
+    checkpoint needed)."""
     manifest = read_manifest(model_dir)
     entry = manifest["models"][AUTOENCODER]
-    entry["files"].update(decoder_files(model_dir))
+    entry["files"].update(quantized_files(model_dir))
     set_model_entry(AUTOENCODER, entry, model_dir)
     return entry
 
 
 def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0",
                        metrics: dict | None = None) -> dict:
-    """Export a checkpoint into `model_dir` (the encoder, the float decoder and its int8 version) and record
+    """Export a checkpoint into `model_dir` (the float encoder and decoder and their int8 versions) and record
     it in the manifest; returns the manifest entry."""
     model, ckpt = load_checkpoint(ckpt_path)
-    encoder_path, _ = export_onnx(model, model_dir)
+    export_onnx(model, model_dir)
     stats = FeatureStatistics.from_json(ckpt["stats"])
     stats.save(Path(model_dir) / STATS_FILE)
     train_config = ckpt["config"]
@@ -105,9 +126,8 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         "version": version,
         "exported": datetime.date.today().isoformat(),
         "files": {
-            **{role: {"path": Path(path).name, "sha256": sha256_of(path)}
-               for role, path in (("encoder", encoder_path), ("statistics", Path(model_dir) / STATS_FILE))},
-            **decoder_files(model_dir),
+            "statistics": {"path": STATS_FILE, "sha256": sha256_of(Path(model_dir) / STATS_FILE)},
+            **quantized_files(model_dir),
         },
         "latent_shape": [model.cfg.latent_tokens, model.cfg.latent_dim],
         "levels": model.cfg.levels,
@@ -175,7 +195,7 @@ def installed_autoencoder(model_dir: str | Path = MODEL_DIR) -> tuple[PatternAut
     entry = read_manifest(model_dir)["models"][AUTOENCODER]
     files = entry["files"]
     model = PatternAutoEncoder(AutoEncoderConfig(**entry["model_config"])).eval()
-    load_onnx_weights(model.encoder, Path(model_dir) / files["encoder"]["path"], prefix="encoder.")
+    load_onnx_weights(model.encoder, Path(model_dir) / files.get("encoder_float", files["encoder"])["path"], prefix="encoder.")
     load_onnx_weights(model.decoder, Path(model_dir) / files.get("decoder_float", files["decoder"])["path"])
     return model, FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
 

@@ -70,9 +70,10 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
     dataset_dir = Path(dataset_dir)
     built = load_dataset(dataset_dir)
     n = len(built["index"]["ids"]) if not limit else min(limit, len(built["index"]["ids"]))
-    autoencoder = PatternAutoEncoderRuntime(model_dir)
+    autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: torch's codes
     text_encoder = TextEncoderRuntime(model_dir)
-    ae_tag = autoencoder.entry["files"]["encoder"]["sha256"][:12]
+    ae_files = autoencoder.entry["files"]
+    ae_tag = ae_files.get("encoder_float", ae_files["encoder"])["sha256"][:12]
     te_tag = text_encoder.entry["files"]["model"]["sha256"][:12]
 
     latent_cache = dataset_dir / f"latents_{ae_tag}_{n}.npy"

@@ -1,9 +1,13 @@
 """The pattern auto-encoder at run time: specification -> bounded latent codes -> specification.
 
-    encoder.onnx: edge_features (B, R, 29) standardized -> bounded (B, T, d) = tanh(z)
-    decoder.onnx: latent (B, T, d) in {-1, -1/n, ..., 1} -> edge_outputs (B, R, 29)
-                  (standardized continuous values; logits in the binary columns)
+    encoder: edge_features (B, R, 29) standardized -> bounded (B, T, d) = tanh(z)
+    decoder: latent (B, T, d) in {-1, -1/n, ..., 1} -> edge_outputs (B, R, 29)
+             (standardized continuous values; logits in the binary columns)
 Quantization round(n * bounded) / n happens here, in numpy, so that codes are exact.
+
+The service runs the int8 files (`encoder`, `decoder` in the manifest); `reference=True` loads the float
+ones they were quantized from (`encoder_float`, `decoder_float`), whose codes are torch's exactly: the
+generator's training latents are made with them.
 """
 
 from __future__ import annotations
@@ -33,15 +37,19 @@ class LatentShapeError(ValueError):
 class PatternAutoEncoderRuntime:
     """onnxruntime sessions of the committed auto-encoder and the statistics it was trained with."""
 
-    def __init__(self, model_dir: str | Path = MODEL_DIR, threads: int | None = None):
+    def __init__(self, model_dir: str | Path = MODEL_DIR, threads: int | None = None, reference: bool = False):
         import onnxruntime as ort
 
         self.entry = model_entry(AUTOENCODER, model_dir)
         files = self.entry["files"]
         options = session_options(threads)
         providers = ["CPUExecutionProvider"]
-        self.encoder = ort.InferenceSession(str(Path(model_dir) / files["encoder"]["path"]), options, providers=providers)
-        self.decoder = ort.InferenceSession(str(Path(model_dir) / files["decoder"]["path"]), options, providers=providers)
+
+        def network(role: str) -> str:
+            return str(Path(model_dir) / files[f"{role}_float" if reference and f"{role}_float" in files else role]["path"])
+
+        self.encoder = ort.InferenceSession(network("encoder"), options, providers=providers)
+        self.decoder = ort.InferenceSession(network("decoder"), options, providers=providers)
         self.stats = FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
         self.latent_shape = tuple(self.entry["latent_shape"])  # (T, d)
         self.levels = int(self.entry["levels"])
