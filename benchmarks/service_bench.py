@@ -3,7 +3,8 @@
     python benchmarks/service_bench.py [DATA_DIR] [--requests N] [--seconds S] [--env KEY=VALUE ...]
 
 Prints the cold start (process start to the first 200 of /readyz), per-endpoint latency p50 / p95 of
-sequential requests over one keep-alive connection, throughput and latency at 1, 4 and 16 concurrent
+sequential requests over one keep-alive connection (bodies serialized once beforehand, as load generators such
+as wrk or k6 send them, so that the client's JSON encoder is not counted as the service's time), throughput and latency at 1, 4 and 16 concurrent
 clients for /encode and /decode (and /generate when its model is installed), and the server's resident
 memory (RSS) after warm-up and after the load. The client runs on the same machine and shares its cores.
 """
@@ -77,6 +78,11 @@ def percentiles(ms: list[float]) -> str:
     return f"p50 {statistics.median(ms):7.2f} ms   p95 {float(np.percentile(ms, 95)):7.2f} ms"
 
 
+def json_body(value) -> dict:
+    """Request arguments with a JSON body serialized once, here, instead of on every request."""
+    return {"content": json.dumps(value).encode(), "headers": {"content-type": "application/json"}}
+
+
 def sequential(client: httpx.Client, requests: list[tuple[str, str, dict]], n: int) -> list[float]:
     times = []
     for i in range(n):
@@ -148,15 +154,15 @@ def main() -> None:
             endpoints = {
                 "GET /livez": [("GET", "/livez", {})],
                 "GET /readyz": [("GET", "/readyz", {})],
-                "POST /validate": [("POST", "/validate", {"json": d}) for d in documents],
-                "POST /encode": [("POST", "/encode", {"json": d}) for d in documents],
-                "POST /decode": [("POST", "/decode", {"json": {"latent": z}}) for z in latents],
-                "POST /decode?format=svg": [("POST", "/decode?format=svg", {"json": {"latent": z}}) for z in latents],
-                "POST /decode?format=png": [("POST", "/decode?format=png", {"json": {"latent": z}}) for z in latents],
+                "POST /validate": [("POST", "/validate", json_body(d)) for d in documents],
+                "POST /encode": [("POST", "/encode", json_body(d)) for d in documents],
+                "POST /decode": [("POST", "/decode", json_body({"latent": z})) for z in latents],
+                "POST /decode?format=svg": [("POST", "/decode?format=svg", json_body({"latent": z})) for z in latents],
+                "POST /decode?format=png": [("POST", "/decode?format=png", json_body({"latent": z})) for z in latents],
             }
             generator = "pattern-generator" not in ready["unavailable"]
             if generator:
-                endpoints["POST /generate"] = [("POST", "/generate", {"json": {"prompt": "a knee-length A-line skirt", "seed": s}})
+                endpoints["POST /generate"] = [("POST", "/generate", json_body({"prompt": "a knee-length A-line skirt", "seed": s}))
                                                for s in range(8)]
             print(f"server: {' '.join(args.env) or 'default settings'}; models {[m['name'] for m in ready['models']]}; "
                   f"{len(documents)} real patterns; {os.cpu_count()} cores shared by server and client")
