@@ -162,3 +162,50 @@ def test_every_reconstructed_validation_pattern_is_valid_after_repair():
     result = evaluate_autoencoder(PatternAutoEncoderRuntime(), validation)
     assert result["metrics"]["patterns"] == len(validation) == 268
     assert result["failures"] == []
+
+
+def _least_move_bisecting_every_candidate(outline):
+    """The untangling step without dropping candidates early: each move bisected to the end, then its margin."""
+    count = len(outline.crossings)
+
+    def fewer(move, t):
+        rows = move.rows(t)
+        after = None if rows is None else postprocess._Outline.of(rows)
+        return after if after is not None and len(after.crossings) < count else None
+
+    best = None
+    for move in sorted(postprocess._untangling_moves(outline), key=lambda m: m.reach):
+        after = fewer(move, 1.0)
+        if after is None:
+            continue
+        low, high = 0.0, 1.0
+        for _ in range(postprocess.MOVE_BISECTIONS):
+            middle = (low + high) / 2
+            trial = fewer(move, middle)
+            low, high, after = (low, middle, trial) if trial is not None else (middle, high, after)
+        margin = min(1.0, high + postprocess.UNTANGLE_MARGIN_CM / move.reach)
+        trial = fewer(move, margin)
+        if trial is not None:
+            high, after = margin, trial
+        if best is None or high * move.reach < best[0]:  # the first of equals, as min() keeps it
+            best = (high * move.reach, move.what, after)
+    return best
+
+
+def test_dropping_candidates_that_cannot_win_chooses_the_same_move_as_bisecting_them_all(skirt_spec, skirt_document):
+    outlines = [postprocess._Outline.of(rep.encode_pattern(_darted_front(skirt_document, vertices)).edge_features
+                                        .reshape(rep.NUM_SLOTS, -1, rep.NUM_FEATURES)[slot][:7])
+                for vertices, slot in (([[0, 0], [20, 0], [20, 20], [11, 20], [10, 10], [12.5, 19], [0, 20]], 24),
+                                       ([[0, 0], [20, 0], [20, 20], [14, 20], [10, -3.0], [6, 20], [0, 20]], 24))]
+    for seed in range(12):  # noisy skirts: whatever folds among their panels
+        f = repair_edge_features(binarize(_noisy(skirt_spec, 0.6, seed)), untangle=False).reshape(rep.NUM_SLOTS, -1, rep.NUM_FEATURES)
+        for slot in (24, 25):
+            outlines.append(postprocess._Outline.of(f[slot][f[slot, :, rep.EDGE_MASK] > 0]))
+    folded = [outline for outline in outlines if outline.folds()]
+    assert len(folded) >= 4
+    for outline in folded:
+        chosen, expected = postprocess._least_untangling_move(outline), _least_move_bisecting_every_candidate(outline)
+        assert (chosen is None) == (expected is None)
+        if chosen is not None:
+            assert chosen[:2] == expected[:2]
+            np.testing.assert_array_equal(chosen[2].rows, expected[2].rows)
