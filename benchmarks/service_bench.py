@@ -78,6 +78,24 @@ def percentiles(ms: list[float]) -> str:
     return f"p50 {statistics.median(ms):7.2f} ms   p95 {float(np.percentile(ms, 95)):7.2f} ms"
 
 
+def machine_reference_ms() -> float:
+    """Milliseconds of a fixed CPU workload (a Python loop and small numpy operations, like the service's
+    pattern code), best of 5: this shared machine's speed drifts by half within an hour, and this figure
+    says how fast it was while the benchmark ran."""
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(size=(1443, 29)), rng.normal(size=(29, 29))
+    best = float("inf")
+    for _ in range(5):
+        t0 = time.perf_counter()
+        total = 0
+        for i in range(200_000):
+            total += i * i
+        for _ in range(200):
+            np.where(a > 0, a @ b, 0.0).sum(axis=0)
+        best = min(best, time.perf_counter() - t0)
+    return best * 1e3
+
+
 def json_body(value) -> dict:
     """Request arguments with a JSON body serialized once, here, instead of on every request."""
     return {"content": json.dumps(value).encode(), "headers": {"content-type": "application/json"}}
@@ -166,6 +184,7 @@ def main() -> None:
                                                for s in range(8)]
             print(f"server: {' '.join(args.env) or 'default settings'}; models {[m['name'] for m in ready['models']]}; "
                   f"{len(documents)} real patterns; {os.cpu_count()} cores shared by server and client")
+            print(f"machine reference (fixed CPU workload, best of 5): {machine_reference_ms():.1f} ms")
             print(f"cold start (process start -> /readyz 200): {cold_start_s:.2f} s")
             print(f"RSS after warm-up: {rss_warm:.0f} MB")
             print(f"\nsequential, one connection, {args.requests} requests each:")
