@@ -100,45 +100,32 @@ def test_onnx_export_matches_torch_before_rounding_and_in_the_codes(tmp_path):
     assert result["encoder_max_abs"] < 1e-4 and result["decoder_max_abs"] < 1e-4 and result["codes_identical"]
 
 
-def test_int8_decoder_quantizes_the_blocks_keeps_the_head_float_and_stays_close(tmp_path):
+@pytest.mark.parametrize("role", ["encoder", "decoder"])
+def test_int8_networks_quantize_their_blocks_keep_their_ends_float_and_stay_close(tmp_path, role):
     import onnx
     import onnxruntime as ort
 
     torch.manual_seed(0)
     model = PatternAutoEncoder(AE_Tiny()).eval()
-    _, decoder_path = export_onnx(model, tmp_path)
-    int8_path = quantize_decoder(decoder_path, tmp_path / "int8.onnx")
-    graph = onnx.load(str(int8_path)).graph
-    weights = {init.name for init in graph.initializer}
-    float_weight_products = [n.name for n in graph.node if n.op_type == "MatMul" and n.input[1] in weights]
-    assert any(n.op_type == "MatMulInteger" for n in graph.node)  # the blocks' weights are int8
-    assert float_weight_products and all(name.startswith(FLOAT_HEAD_PREFIX) for name in float_weight_products)
-    codes = np.random.default_rng(1).integers(-2, 3, (4, model.cfg.latent_tokens, model.cfg.latent_dim)).astype(np.float32) / 2
-    run = lambda path: ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"latent": codes})[0]  # noqa: E731
-    exact, quantized = run(decoder_path), run(int8_path)
-    assert quantized.shape == exact.shape
-    assert np.abs(quantized - exact).max() < 0.05 * np.abs(exact).max()
-
-
-def test_int8_encoder_quantizes_the_blocks_keeps_embedding_and_latent_projection_float(tmp_path):
-    import onnx
-    import onnxruntime as ort
-
-    torch.manual_seed(0)
-    model = PatternAutoEncoder(AE_Tiny()).eval()
-    encoder_path, _ = export_onnx(model, tmp_path)
-    int8_path = quantize_encoder(encoder_path, tmp_path / "int8.onnx")
+    encoder_path, decoder_path = export_onnx(model, tmp_path)
+    if role == "encoder":  # input embedding and latent projection float
+        float_path, quantize, kept = encoder_path, quantize_encoder, ENCODER_FLOAT_PREFIXES
+        inputs = {"edge_features": _skirt_batch()[0].numpy()}
+    else:  # the output head float
+        float_path, quantize, kept = decoder_path, quantize_decoder, (FLOAT_HEAD_PREFIX,)
+        codes = np.random.default_rng(1).integers(-2, 3, (4, model.cfg.latent_tokens, model.cfg.latent_dim)) / 2
+        inputs = {"latent": codes.astype(np.float32)}
+    int8_path = quantize(float_path, tmp_path / "int8.onnx")
     graph = onnx.load(str(int8_path)).graph
     weights = {init.name for init in graph.initializer}
     float_weight_products = [n.name for n in graph.node if n.op_type in ("MatMul", "Gemm") and n.input[1] in weights]
-    assert any(n.op_type == "MatMulInteger" for n in graph.node)
-    assert {prefix for prefix in ENCODER_FLOAT_PREFIXES if any(name.startswith(prefix) for name in float_weight_products)} \
-        == set(ENCODER_FLOAT_PREFIXES)
-    assert all(name.startswith(ENCODER_FLOAT_PREFIXES) for name in float_weight_products)
-    x, _, _ = _skirt_batch()
-    run = lambda path: ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"edge_features": x.numpy()})[0]  # noqa: E731
-    exact, quantized = run(encoder_path), run(int8_path)
-    assert quantized.shape == exact.shape and np.abs(quantized - exact).max() < 0.05  # bounded values in [-1, 1]
+    assert any(n.op_type == "MatMulInteger" for n in graph.node)  # the blocks' weights are int8
+    assert all(any(name.startswith(prefix) for name in float_weight_products) for prefix in kept)
+    assert all(name.startswith(kept) for name in float_weight_products)
+    run = lambda path: ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, inputs)[0]  # noqa: E731
+    exact, quantized = run(float_path), run(int8_path)
+    assert quantized.shape == exact.shape
+    assert np.abs(quantized - exact).max() < 0.05 * max(1.0, np.abs(exact).max())  # the encoder's values are in [-1, 1]
 
 
 def _export_tiny_trained(tmp_path):
