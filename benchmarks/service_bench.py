@@ -2,11 +2,12 @@
 
     python benchmarks/service_bench.py [DATA_DIR] [--requests N] [--seconds S] [--env KEY=VALUE ...]
 
-Prints the cold start (process start to the first 200 of /readyz), per-endpoint latency p50 / p95 of
-sequential requests over one keep-alive connection (bodies serialized once beforehand, as load generators such
-as wrk or k6 send them, so that the client's JSON encoder is not counted as the service's time), throughput and latency at 1, 4 and 16 concurrent
-clients for /encode and /decode (and /generate when its model is installed), and the server's resident
-memory (RSS) after warm-up and after the load. The client runs on the same machine and shares its cores.
+Prints a machine reference (a fixed CPU workload), the cold start (process start to the first 200 of /readyz),
+per-endpoint latency p50 / p95 of sequential requests over one keep-alive connection, throughput and latency at
+1, 4 and 16 concurrent clients for /encode and /decode (and /generate when its model is installed), and the
+server's resident memory (RSS) after warm-up and after the load. Request bodies are serialized once beforehand,
+as load generators such as wrk or k6 send them, so that the client's JSON encoder is not counted as the
+service's time. The client runs on the same machine and shares its cores.
 """
 
 from __future__ import annotations

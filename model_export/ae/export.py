@@ -9,7 +9,7 @@ import numpy as np
 import torch
 
 from model_export.ae.model import AutoEncoderConfig, PatternAutoEncoder
-from service.inference.autoencoder import AUTOENCODER, quantize_latent
+from service.inference.autoencoder import AUTOENCODER, quantize_latent, reference_file
 from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest, set_model_entry
 from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics
@@ -195,8 +195,8 @@ def installed_autoencoder(model_dir: str | Path = MODEL_DIR) -> tuple[PatternAut
     entry = read_manifest(model_dir)["models"][AUTOENCODER]
     files = entry["files"]
     model = PatternAutoEncoder(AutoEncoderConfig(**entry["model_config"])).eval()
-    load_onnx_weights(model.encoder, Path(model_dir) / files.get("encoder_float", files["encoder"])["path"], prefix="encoder.")
-    load_onnx_weights(model.decoder, Path(model_dir) / files.get("decoder_float", files["decoder"])["path"])
+    load_onnx_weights(model.encoder, Path(model_dir) / reference_file(files, "encoder")["path"], prefix="encoder.")
+    load_onnx_weights(model.decoder, Path(model_dir) / reference_file(files, "decoder")["path"])
     return model, FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from tqdm import tqdm
 
 from model_export.dataset import load_dataset
-from service.inference.autoencoder import PatternAutoEncoderRuntime
+from service.inference.autoencoder import PatternAutoEncoderRuntime, reference_file
 from service.inference.models import MODEL_DIR
 from service.inference.text_encoder import TextEncoderRuntime
 
@@ -72,8 +72,7 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
     n = len(built["index"]["ids"]) if not limit else min(limit, len(built["index"]["ids"]))
     autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: torch's codes
     text_encoder = TextEncoderRuntime(model_dir)
-    ae_files = autoencoder.entry["files"]
-    ae_tag = ae_files.get("encoder_float", ae_files["encoder"])["sha256"][:12]
+    ae_tag = reference_file(autoencoder.entry["files"], "encoder")["sha256"][:12]
     te_tag = text_encoder.entry["files"]["model"]["sha256"][:12]
 
     latent_cache = dataset_dir / f"latents_{ae_tag}_{n}.npy"

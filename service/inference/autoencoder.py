@@ -30,6 +30,11 @@ def quantize_latent(bounded: np.ndarray, levels: int) -> np.ndarray:
     return np.round(bounded * levels) / levels
 
 
+def reference_file(files: dict, role: str) -> dict:
+    """The manifest record of a network's float file ("encoder" -> `encoder_float`), where it has one."""
+    return files.get(f"{role}_float", files[role])
+
+
 class LatentShapeError(ValueError):
     """A latent whose shape or values the decoder cannot take."""
 
@@ -46,7 +51,7 @@ class PatternAutoEncoderRuntime:
         providers = ["CPUExecutionProvider"]
 
         def network(role: str) -> str:
-            return str(Path(model_dir) / files[f"{role}_float" if reference and f"{role}_float" in files else role]["path"])
+            return str(Path(model_dir) / (reference_file(files, role) if reference else files[role])["path"])
 
         self.encoder = ort.InferenceSession(network("encoder"), options, providers=providers)
         self.decoder = ort.InferenceSession(network("decoder"), options, providers=providers)

@@ -294,21 +294,21 @@ def _least_untangling_move(outline: _Outline) -> tuple[float, str, _Outline] | N
         after = _Outline.of_many([move.rows(t) for move, t in trials])
         return [a if a is not None and len(a.crossings) < count else None for a in after]
 
-    def contenders(live: list, slack: float) -> list:
-        """The moves whose least possible displacement does not exceed the best upper bound plus `slack` cm."""
-        bound = min((high * move.reach for move, _, high, _ in live), default=0.0) + slack
+    def contenders(live: list) -> list:
+        """The moves whose least possible displacement does not exceed the best upper bound plus the margin."""
+        bound = min((high * move.reach for move, _, high, _ in live), default=0.0) + UNTANGLE_MARGIN_CM
         return [item for item in live if item[1] * item[0].reach <= bound]
 
     moves = sorted(_untangling_moves(outline), key=lambda m: m.reach)  # stable: deterministic ties
     # (move, low, high, the outline at high) of each move that removes a crossing all the way
     live = [(move, 0.0, 1.0, after) for move, after in zip(moves, fewer([(m, 1.0) for m in moves])) if after is not None]
     for _ in range(MOVE_BISECTIONS):
-        live = contenders(live, UNTANGLE_MARGIN_CM)
+        live = contenders(live)
         trials = fewer([(move, (low + high) / 2) for move, low, high, _ in live])
         live = [(move, low, (low + high) / 2, trial) if trial is not None else (move, (low + high) / 2, high, after)
                 for (move, low, high, after), trial in zip(live, trials)]
     # After the bisections `high * reach` is a move's displacement unless its margin works, which adds up to the margin.
-    live = contenders([(move, high, high, after) for move, _, high, after in live], UNTANGLE_MARGIN_CM)
+    live = contenders([(move, high, high, after) for move, _, high, after in live])
     margins = [min(1.0, high + UNTANGLE_MARGIN_CM / move.reach) for move, _, high, _ in live]
     trials = fewer([(move, margin) for (move, *_), margin in zip(live, margins)])
     live = [(move, low, margin, trial) if trial is not None else (move, low, high, after)
