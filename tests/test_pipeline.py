@@ -86,3 +86,20 @@ def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypat
     assert [a for a, _ in seen] == list(range(len(seen))) and len(seen) > TEXT_ONLY_FROM_ATTEMPT
     assert all(present == (1.0 if attempt < TEXT_ONLY_FROM_ATTEMPT else 0.0) for attempt, present in seen)
     assert len(seen) <= MAX_GENERATION_ATTEMPTS
+
+
+def test_the_feeds_without_the_sketch_are_those_of_the_request_without_it(generators):
+    from dataclasses import replace
+
+    from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch
+    from service.inference.pipeline import without_sketch
+    from conftest import make_skirt_document
+
+    checked, _ = generators
+    sketch = preprocess_sketch(draw_sketch(parse_specification(make_skirt_document()), "front", StrokeStyle(width_px=3)))
+    request = GenerationRequest(prompt="a knee-length skirt", sketch_front=sketch, body={"height": 180.0}, seed=0, steps=4)
+    derived, encoded = without_sketch(checked.condition_feeds(request)), checked.condition_feeds(replace(request, sketch_front=None))
+    for got, expected in zip(derived, encoded):
+        assert got.keys() == expected.keys()
+        for key in expected:
+            np.testing.assert_array_equal(got[key], expected[key])

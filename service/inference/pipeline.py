@@ -5,7 +5,7 @@ The HTTP route builds a `GenerationRequest` and calls `PatternGenerator.generate
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -54,6 +54,15 @@ MAX_GENERATION_ATTEMPTS = 6
 # were dropped a quarter of the time) and the prompt alone is followed: a sketch whose draws keep missing the
 # garment it shows pulls the denoiser off it, while the prompt, the user's or the sketch reader's, names it.
 TEXT_ONLY_FROM_ATTEMPT = 3
+
+
+def without_sketch(feeds: tuple[dict[str, np.ndarray], dict[str, np.ndarray]]) -> tuple[dict, dict]:
+    """The condition feeds of the same request without its sketch: the conditional sketch inputs replaced by
+    the unconditional ones (no drawing, not present), the encoded text and the body kept."""
+    conditional, unconditional = feeds
+    if "sketch" not in conditional:
+        return feeds
+    return {**conditional, "sketch": unconditional["sketch"], "sketch_present": unconditional["sketch_present"]}, unconditional
 
 
 def attempt_guidance(guidance: float, attempt: int) -> float:
@@ -226,9 +235,7 @@ class PatternGenerator:
         lengths = BodyLengths.from_measurements(complete_measurements(request.body))
         best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
-        text_feeds = feeds
-        if prompt and requested is not None and request.sketch_front is not None:
-            text_feeds = self.condition_feeds(replace(request, sketch_front=None, sketch_back=None), prompt)
+        text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
         for attempt in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
             if not pending:
