@@ -97,3 +97,44 @@ def test_the_scanline_fold_area_agrees_with_a_winding_number_grid(tip):
     # A square whose top edge has a V notch; the notch tip pierces the bottom edge by a variable amount.
     outline = np.array([[0, 0], [20, 0], [20, 20], [14, 20], list(tip), [6, 20], [0, 20]], dtype=float)
     assert abs(fold_area(outline) - _fold_area_by_winding_grid(outline)) < 0.05 + 0.02 * _fold_area_by_winding_grid(outline)
+
+
+def _fold_area_by_dense_scanlines(points, max_cells=250_000):
+    """Reference: the same scanlines, every (scanline, segment) pair in one dense table."""
+    from service.pattern.geometry import polygon_area
+
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    cell = max(0.05, float(np.sqrt(np.prod(hi - lo) / max_cells)))
+    ys = np.arange(lo[1] + cell / 2, hi[1], cell)[:, None]
+    a, b = points, np.roll(points, -1, axis=0)
+    direction = ((a[:, 1] <= ys) & (b[:, 1] > ys)).astype(int) - ((a[:, 1] > ys) & (b[:, 1] <= ys)).astype(int)
+    dy = np.where(b[:, 1] != a[:, 1], b[:, 1] - a[:, 1], 1.0)
+    x = np.where(direction != 0, a[:, 0] + (ys - a[:, 1]) * (b[:, 0] - a[:, 0]) / dy, np.inf)
+    order = np.argsort(x, axis=1)
+    x_sorted = np.take_along_axis(x, order, axis=1)
+    winding = -np.cumsum(np.take_along_axis(direction, order, axis=1), axis=1)[:, :-1]
+    with np.errstate(invalid="ignore"):
+        span = x_sorted[:, 1:] - x_sorted[:, :-1]
+    orientation = 1 if polygon_area(points) > 0 else -1
+    return float(span[(winding != 0) & (winding != orientation) & np.isfinite(span)].sum() * cell)
+
+
+def test_the_fold_area_forms_only_crossing_pairs_and_equals_the_dense_table():
+    from service.pattern.validation import fold_area
+
+    rng = np.random.default_rng(3)
+    for k in range(200):
+        m = int(rng.integers(4, 300))
+        angle = np.sort(rng.random(m)) * 2 * np.pi
+        radius = 20 + rng.normal(size=m) * rng.choice([0.5, 3.0, 10.0])  # up to deep folds
+        points = np.stack([np.cos(angle) * radius, np.sin(angle) * radius * rng.uniform(0.5, 2)], axis=1)
+        if k % 4 == 0:
+            points = np.round(points)  # horizontal segments
+        if k % 4 == 1:  # vertices exactly on scanlines: the ends of the half-open rule
+            lo, hi = points.min(axis=0), points.max(axis=0)
+            cell = max(0.05, float(np.sqrt(np.prod(hi - lo) / 250_000)))
+            ys = np.arange(lo[1] + cell / 2, hi[1], cell)
+            inner = (points[:, 1] > lo[1]) & (points[:, 1] < hi[1])
+            nearest = np.clip(np.searchsorted(ys, points[:, 1]), 0, len(ys) - 1)
+            points[inner, 1] = ys[nearest[inner]]
+        assert fold_area(points) == pytest.approx(_fold_area_by_dense_scanlines(points), rel=1e-12, abs=1e-12)

@@ -48,43 +48,53 @@ def binarize(edge_features: np.ndarray) -> np.ndarray:
 def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = None, untangle: bool = True) -> np.ndarray:
     """(R, 29) raw features with -1/+1 flags -> the same pattern with closed loops, one placement per panel,
     feasible arcs, outlines that do not fold over themselves (unless `untangle` is False) and mutually paired
-    stitches. All slots are repaired together (one array operation each), the rare reorderings per slot."""
+    stitches. All panels are repaired together (one array operation each), the rare reorderings per slot;
+    padding rows only get their stitch columns cleared."""
     repairs = repairs if repairs is not None else []
     max_edges = edge_features.shape[0] // rep.NUM_SLOTS
     f = np.array(edge_features, dtype=np.float64, copy=True).reshape(rep.NUM_SLOTS, max_edges, rep.NUM_FEATURES)
-    real = f[..., rep.EDGE_MASK] > 0  # (S, E)
-    counts = real.sum(axis=1)  # (S,)
-    for slot in np.nonzero((counts > 0) & (counts < 3))[0]:
-        f[slot] = rep.empty_edge_features(max_edges)[slot]
-        repairs.append(f"slot {slot}: dropped a panel of {counts[slot]} edges")
-    leading = np.arange(max_edges)[None, :] < counts[:, None]  # (S, E) where a panel's edges belong: first
-    for slot in np.nonzero((counts >= 3) & (real != leading).any(axis=1))[0]:  # edges after a gap: keep them, in order, as one loop
-        order = np.concatenate([np.nonzero(real[slot])[0], np.nonzero(~real[slot])[0]])
-        f[slot] = f[slot, order]
-        repairs.append(f"slot {slot}: closed gaps in the edge sequence")
-    real = f[..., rep.EDGE_MASK] > 0  # (S, E), each panel's edges now first
-    counts = real.sum(axis=1)  # (S,)
-    for columns in (rep.ROTATION, rep.TRANSLATION):  # one placement per panel: the mean over its edges
-        mean = np.where(real[..., None], f[..., columns], 0.0).sum(axis=1) / np.maximum(counts, 1)[:, None]  # (S, c)
-        f[..., columns] = np.where(real[..., None], mean[:, None, :], f[..., columns])
-    vectors = np.where(real[..., None], f[..., rep.EDGE_VECTOR], 0.0)  # (S, E, 2) cm
-    gap = vectors.sum(axis=1)  # (S, 2) cm; 0 for a closed loop
-    lengths = np.linalg.norm(vectors, axis=-1)  # (S, E)
-    total = lengths.sum(axis=1)  # (S,)
-    closing = (np.abs(gap).sum(axis=1) > 0) & (total > 0)  # (S,)
-    # Spread the closing error over the edges in proportion to their length.
-    spread = gap[:, None, :] * (lengths / np.where(total > 0, total, 1.0)[:, None])[..., None]  # (S, E, 2)
-    f[..., rep.EDGE_VECTOR] = np.where((real & closing[:, None])[..., None], vectors - spread, f[..., rep.EDGE_VECTOR])
-    half_chord = np.linalg.norm(f[..., rep.EDGE_VECTOR], axis=-1) / 2  # (S, E)
-    too_short = real & rep.edge_type_masks(f)[curves.CIRCLE] & (f[..., rep.CIRCLE_RADIUS] < half_chord)  # a semicircle's exact radius is fine
-    f[..., rep.CIRCLE_RADIUS] = np.where(too_short, half_chord * (1 + 1e-6), f[..., rep.CIRCLE_RADIUS])
-    for slot in np.nonzero(too_short.any(axis=1))[0]:
-        repairs.append(f"slot {slot}: lengthened {int(too_short[slot].sum())} arc radii to half their chord")
-    if untangle:
-        for slot in np.nonzero(counts)[0]:
-            f[slot, :counts[slot]] = untangle_outline(f[slot, :counts[slot]], repairs, f"slot {slot}")
+    # A pattern fills a few of the 39 slots: the operations below run on those alone.
+    occupied = np.nonzero((f[..., rep.EDGE_MASK] > 0).any(axis=1))[0]  # (S',) slot numbers
+    f[occupied] = _repaired_panels(f[occupied], occupied, repairs, untangle)
     f = f.reshape(-1, rep.NUM_FEATURES)
     _pair_stitches(f, repairs)
+    return f
+
+
+def _repaired_panels(f: np.ndarray, slots: np.ndarray, repairs: list[str], untangle: bool) -> np.ndarray:
+    """The geometric repairs of `repair_edge_features` on (S', E, 29) panels, `slots` their slot numbers."""
+    max_edges = f.shape[1]
+    real = f[..., rep.EDGE_MASK] > 0  # (S', E)
+    counts = real.sum(axis=1)  # (S',)
+    for i in np.nonzero((counts > 0) & (counts < 3))[0]:
+        f[i] = rep.empty_edge_features(max_edges)[0]
+        repairs.append(f"slot {slots[i]}: dropped a panel of {counts[i]} edges")
+    leading = np.arange(max_edges)[None, :] < counts[:, None]  # (S', E) where a panel's edges belong: first
+    for i in np.nonzero((counts >= 3) & (real != leading).any(axis=1))[0]:  # edges after a gap: keep them, in order, as one loop
+        order = np.concatenate([np.nonzero(real[i])[0], np.nonzero(~real[i])[0]])
+        f[i] = f[i, order]
+        repairs.append(f"slot {slots[i]}: closed gaps in the edge sequence")
+    real = f[..., rep.EDGE_MASK] > 0  # (S', E), each panel's edges now first
+    counts = real.sum(axis=1)  # (S',)
+    for columns in (rep.ROTATION, rep.TRANSLATION):  # one placement per panel: the mean over its edges
+        mean = np.where(real[..., None], f[..., columns], 0.0).sum(axis=1) / np.maximum(counts, 1)[:, None]  # (S', c)
+        f[..., columns] = np.where(real[..., None], mean[:, None, :], f[..., columns])
+    vectors = np.where(real[..., None], f[..., rep.EDGE_VECTOR], 0.0)  # (S', E, 2) cm
+    gap = vectors.sum(axis=1)  # (S', 2) cm; 0 for a closed loop
+    lengths = np.linalg.norm(vectors, axis=-1)  # (S', E)
+    total = lengths.sum(axis=1)  # (S',)
+    closing = (np.abs(gap).sum(axis=1) > 0) & (total > 0)  # (S',)
+    # Spread the closing error over the edges in proportion to their length.
+    spread = gap[:, None, :] * (lengths / np.where(total > 0, total, 1.0)[:, None])[..., None]  # (S', E, 2)
+    f[..., rep.EDGE_VECTOR] = np.where((real & closing[:, None])[..., None], vectors - spread, f[..., rep.EDGE_VECTOR])
+    half_chord = np.linalg.norm(f[..., rep.EDGE_VECTOR], axis=-1) / 2  # (S', E)
+    too_short = real & rep.edge_type_masks(f)[curves.CIRCLE] & (f[..., rep.CIRCLE_RADIUS] < half_chord)  # a semicircle's exact radius is fine
+    f[..., rep.CIRCLE_RADIUS] = np.where(too_short, half_chord * (1 + 1e-6), f[..., rep.CIRCLE_RADIUS])
+    for i in np.nonzero(too_short.any(axis=1))[0]:
+        repairs.append(f"slot {slots[i]}: lengthened {int(too_short[i].sum())} arc radii to half their chord")
+    if untangle:
+        for i in np.nonzero(counts)[0]:
+            f[i, :counts[i]] = untangle_outline(f[i, :counts[i]], repairs, f"slot {slots[i]}")
     return f
 
 

@@ -95,25 +95,30 @@ def fold_area(points: np.ndarray, max_cells: int = 250_000) -> float:
     Scanlines: on each horizontal line (spaced as a grid of `max_cells` cells over the bounding box would be)
     the outline's crossings are sorted by x, and the winding number between two neighbours is minus the
     running sum of the crossing directions (+1 upward, -1 downward). Exact along x; a grid of winding-number
-    queries gave the same areas at ~100x the cost.
+    queries gave the same areas at ~100x the cost. Only the (scanline, segment) pairs that cross are formed:
+    a scanline meets a few of the M segments, so a dense (lines, M) table would be almost all empty.
     """
     lo, hi = points.min(axis=0), points.max(axis=0)
     cell = max(0.05, float(np.sqrt(np.prod(hi - lo) / max_cells)))
-    ys = np.arange(lo[1] + cell / 2, hi[1], cell)[:, None]  # (R, 1) scanline heights
+    ys = np.arange(lo[1] + cell / 2, hi[1], cell)  # (R,) scanline heights
     a, b = points, np.roll(points, -1, axis=0)  # (M, 2) segment starts and ends
-    upward = (a[:, 1] <= ys) & (b[:, 1] > ys)  # (R, M)
-    downward = (a[:, 1] > ys) & (b[:, 1] <= ys)
-    direction = upward.astype(np.int64) - downward.astype(np.int64)  # (R, M)
-    dy = np.where(b[:, 1] != a[:, 1], b[:, 1] - a[:, 1], 1.0)  # (M,) never 0 where a segment crosses
-    x = a[:, 0] + (ys - a[:, 1]) * (b[:, 0] - a[:, 0]) / dy  # (R, M) crossing abscissae
-    x = np.where(direction != 0, x, np.inf)
-    order = np.argsort(x, axis=1)
-    x_sorted = np.take_along_axis(x, order, axis=1)  # (R, M), the crossings first, then inf
-    winding = -np.cumsum(np.take_along_axis(direction, order, axis=1), axis=1)[:, :-1]  # (R, M-1) after each crossing
-    with np.errstate(invalid="ignore"):
-        span = x_sorted[:, 1:] - x_sorted[:, :-1]  # (R, M-1); inf or nan past the last crossing
+    # Segment k crosses the scanlines with min(y) <= y < max(y) of its ends: rows first[k] .. past[k] - 1.
+    first = np.searchsorted(ys, np.minimum(a[:, 1], b[:, 1]), side="left")  # (M,)
+    past = np.searchsorted(ys, np.maximum(a[:, 1], b[:, 1]), side="left")  # (M,)
+    counts = past - first  # (M,) 0 for a horizontal segment
+    segment = np.repeat(np.arange(len(points)), counts)  # (C,) one entry per crossing
+    row = first[segment] + np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)  # (C,)
+    direction = np.where(b[segment, 1] > a[segment, 1], 1, -1)  # (C,) +1 upward, -1 downward
+    dy = b[segment, 1] - a[segment, 1]  # (C,) never 0: a crossing segment is not horizontal
+    x = a[segment, 0] + (ys[row] - a[segment, 1]) * (b[segment, 0] - a[segment, 0]) / dy  # (C,) crossing abscissae
+    order = np.lexsort((x, row))  # by scanline, then along it
+    row, x, direction = row[order], x[order], direction[order]
+    running = np.cumsum(direction)  # (C,)
+    row_start = np.searchsorted(row, row, side="left")  # (C,) the first crossing of each one's scanline
+    winding = -(running - np.where(row_start > 0, running[row_start - 1], 0))  # (C,) just after each crossing
+    span = x[1:] - x[:-1]  # (C-1,) to the next crossing
     orientation = 1 if polygon_area(points) > 0 else -1
-    wrong = (winding != 0) & (winding != orientation) & np.isfinite(span)
+    wrong = (row[1:] == row[:-1]) & (winding[:-1] != 0) & (winding[:-1] != orientation)
     return float(span[wrong].sum() * cell)
 
 
