@@ -51,8 +51,6 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, P
     features = torch.zeros(2, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)
     latent = torch.zeros(2, cfg.latent_tokens, cfg.latent_dim)
     encoder_path, decoder_path = out_dir / ENCODER_FILE, out_dir / DECODER_FILE
-    # The fused attention kernel of nn.MultiheadAttention has no ONNX symbolic; the plain path exports.
-    torch.backends.mha.set_fastpath_enabled(False)
     with torch.no_grad():
         torch.onnx.export(BoundedEncoder(model), (features,), str(encoder_path), input_names=["edge_features"],
                           output_names=["bounded"], dynamic_axes={"edge_features": {0: "batch"}, "bounded": {0: "batch"}},

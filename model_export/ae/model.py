@@ -15,8 +15,10 @@ from dataclasses import asdict, dataclass
 
 import torch
 import torch.nn as nn
+import torch.nn.functional as F
 
-NUM_SLOTS, MAX_EDGES, NUM_FEATURES = 39, 37, 29
+from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
+
 
 
 @dataclass
@@ -51,19 +53,39 @@ def fsq(z: torch.Tensor, levels: int) -> torch.Tensor:
 #################################################################################
 
 
+class SelfAttention(nn.Module):
+    """Multi-head self-attention over a fixed number of tokens, with nn.MultiheadAttention's parameters (its
+    checkpoints load as they are). Reshapes use the constant sizes, so the ONNX graph holds no shape
+    arithmetic: nn.MultiheadAttention's export spent 374 of the decoder's 520 nodes on it and 11% of its int8 time."""
+
+    def __init__(self, width: int, heads: int, tokens: int):
+        super().__init__()
+        self.width, self.heads, self.tokens = width, heads, tokens
+        self.in_proj_weight = nn.Parameter(torch.empty(3 * width, width))
+        self.in_proj_bias = nn.Parameter(torch.zeros(3 * width))
+        self.out_proj = nn.Linear(width, width)
+        nn.init.xavier_uniform_(self.in_proj_weight)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        s, d, h = self.tokens, self.width, self.heads
+        qkv = F.linear(x, self.in_proj_weight, self.in_proj_bias)  # (B, S, 3D)
+        q, k, v = qkv.reshape(-1, s, 3, h, d // h).permute(2, 0, 3, 1, 4).unbind(0)  # (B, h, S, D/h) each
+        out = F.scaled_dot_product_attention(q, k, v, scale=(d // h) ** -0.5)  # (B, h, S, D/h)
+        return self.out_proj(out.transpose(1, 2).reshape(-1, s, d))  # (B, S, D)
+
+
 class Block(nn.Module):
     """Pre-norm transformer block over the panel tokens."""
 
     def __init__(self, width: int, heads: int):
         super().__init__()
         self.norm1 = nn.LayerNorm(width)
-        self.attn = nn.MultiheadAttention(width, heads, batch_first=True)
+        self.attn = SelfAttention(width, heads, NUM_SLOTS)
         self.norm2 = nn.LayerNorm(width)
         self.mlp = nn.Sequential(nn.Linear(width, 4 * width), nn.GELU(), nn.Linear(4 * width, width))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        h = self.norm1(x)  # (B, S, D)
-        x = x + self.attn(h, h, h, need_weights=False)[0]  # (B, S, D)
+        x = x + self.attn(self.norm1(x))  # (B, S, D)
         return x + self.mlp(self.norm2(x))  # (B, S, D)
 
 
@@ -82,13 +104,12 @@ class Encoder(nn.Module):
         self.to_latent = nn.Linear(cfg.width, cfg.groups * cfg.latent_dim)
 
     def forward(self, features: torch.Tensor) -> torch.Tensor:
-        b = features.shape[0]
-        x = features.reshape(b, NUM_SLOTS, MAX_EDGES * NUM_FEATURES)  # (B, 39, 1073)
+        x = features.reshape(-1, NUM_SLOTS, MAX_EDGES * NUM_FEATURES)  # (B, 39, 1073)
         x = self.panel_embed(x) + self.slot_embed  # (B, 39, D)
         for block in self.blocks:
             x = block(x)  # (B, 39, D)
         z = self.to_latent(self.norm(x))  # (B, 39, G * d)
-        return z.reshape(b, NUM_SLOTS * self.cfg.groups, self.cfg.latent_dim)  # (B, 39 G, d)
+        return z.reshape(-1, NUM_SLOTS * self.cfg.groups, self.cfg.latent_dim)  # (B, 39 G, d)
 
 
 class Decoder(nn.Module):
@@ -106,13 +127,12 @@ class Decoder(nn.Module):
         )
 
     def forward(self, latent: torch.Tensor) -> torch.Tensor:
-        b = latent.shape[0]
-        x = latent.reshape(b, NUM_SLOTS, self.cfg.groups * self.cfg.latent_dim)  # (B, 39, G * d)
+        x = latent.reshape(-1, NUM_SLOTS, self.cfg.groups * self.cfg.latent_dim)  # (B, 39, G * d)
         x = self.from_latent(x) + self.slot_embed  # (B, 39, D)
         for block in self.blocks:
             x = block(x)  # (B, 39, D)
         out = self.to_edges(self.norm(x))  # (B, 39, 1073)
-        return out.reshape(b, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)  # (B, 1443, 29)
+        return out.reshape(-1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)  # (B, 1443, 29)
 
 
 class PatternAutoEncoder(nn.Module):
