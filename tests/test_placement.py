@@ -41,3 +41,20 @@ def test_euler_angles_with_y_inside_plus_minus_ninety_come_back_unchanged():
 def test_gimbal_lock_still_gives_the_same_rotation():
     matrix = euler_to_matrix([30, 90, 0])
     np.testing.assert_allclose(euler_to_matrix(matrix_to_euler(matrix)), matrix, atol=1e-9)
+
+
+def test_batched_rotations_equal_the_rotations_one_by_one():
+    rng = np.random.default_rng(5)
+    quaternions = np.concatenate([rng.normal(size=(20, 4)), [[0.0, 0.0, 0.0, 0.0]]])  # a zero one reads as identity
+    matrices = quaternion_to_matrix(quaternions)
+    assert matrices.shape == (21, 3, 3)
+    for q, m in zip(quaternions, matrices):
+        np.testing.assert_allclose(quaternion_to_matrix(q), m, atol=1e-15)
+    np.testing.assert_array_equal(matrices[-1], np.eye(3))
+    locked = euler_to_matrix([30.0, 90.0, 0.0])  # gimbal lock: all of rx +- rz in rx
+    stacked = np.stack([locked, *matrices[:5]])
+    angles = matrix_to_euler(stacked)
+    assert angles.shape == (6, 3)
+    for m, a in zip(stacked, angles):
+        np.testing.assert_allclose(euler_to_matrix(a), m, atol=1e-9)
+        np.testing.assert_allclose(matrix_to_euler(m), a, atol=1e-12)

@@ -25,17 +25,14 @@ def euler_to_matrix(rotation_deg) -> np.ndarray:
 
 
 def matrix_to_euler(matrix: np.ndarray) -> np.ndarray:
-    """(3, 3) rotation -> (3,) Euler degrees with ry in [-90, 90], the inverse of `euler_to_matrix`."""
-    m = matrix
-    cos_y = float(np.hypot(m[0, 0], m[1, 0]))
-    ry = np.arctan2(-m[2, 0], cos_y)
-    if cos_y > 1e-9:
-        rx = np.arctan2(m[2, 1], m[2, 2])
-        rz = np.arctan2(m[1, 0], m[0, 0])
-    else:  # gimbal lock: only rx +- rz is defined, put it all in rx
-        rx = np.arctan2(-m[1, 2], m[1, 1])
-        rz = 0.0
-    return np.rad2deg(np.array([rx, ry, rz]))
+    """(..., 3, 3) rotations -> (..., 3) Euler degrees with ry in [-90, 90], the inverse of `euler_to_matrix`."""
+    m = np.asarray(matrix, dtype=np.float64)
+    cos_y = np.hypot(m[..., 0, 0], m[..., 1, 0])  # (...)
+    ry = np.arctan2(-m[..., 2, 0], cos_y)
+    locked = cos_y <= 1e-9  # gimbal lock: only rx +- rz is defined, put it all in rx
+    rx = np.where(locked, np.arctan2(-m[..., 1, 2], m[..., 1, 1]), np.arctan2(m[..., 2, 1], m[..., 2, 2]))
+    rz = np.where(locked, 0.0, np.arctan2(m[..., 1, 0], m[..., 0, 0]))
+    return np.rad2deg(np.stack([rx, ry, rz], axis=-1))
 
 
 def matrix_to_quaternion(matrix: np.ndarray) -> np.ndarray:
@@ -59,17 +56,17 @@ def matrix_to_quaternion(matrix: np.ndarray) -> np.ndarray:
 
 
 def quaternion_to_matrix(quaternion) -> np.ndarray:
-    """(4,) quaternion (w, x, y, z), normalised here -> (3, 3) rotation matrix."""
+    """(..., 4) quaternions (w, x, y, z), normalised here -> (..., 3, 3) rotation matrices (identity for a zero one)."""
     q = np.asarray(quaternion, dtype=np.float64)
-    norm = np.linalg.norm(q)
-    w, x, y, z = q / norm if norm > 1e-12 else np.array([1.0, 0.0, 0.0, 0.0])
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    norm = np.linalg.norm(q, axis=-1, keepdims=True)  # (..., 1)
+    q = np.where(norm > 1e-12, q / np.where(norm > 1e-12, norm, 1.0), np.array([1.0, 0.0, 0.0, 0.0]))
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    rows = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    return np.stack([np.stack(row, axis=-1) for row in rows], axis=-2)
 
 
 def panel_to_world(points_2d: np.ndarray, rotation_matrix: np.ndarray, translation) -> np.ndarray:

@@ -208,17 +208,20 @@ def encode_pattern(spec: Specification, max_edges: int | None = MAX_EDGES) -> Pa
     return PatternTensor(features.reshape(NUM_SLOTS * max_edges, NUM_FEATURES), origins)
 
 
-def _edge_dict(row: list[float], start_index: int, end_index: int) -> dict:
+def edge_curve_types(rows: np.ndarray) -> list[str]:
+    """The curve type of each feature row (N, 29), read from its type flags by sign."""
+    return [_TYPE_OF_CODE[code] for code in zip((rows[:, 21] > 0).tolist(), (rows[:, 22] > 0).tolist())]
+
+
+def _edge_dict(row: list[float], curve_type: str, start_index: int, end_index: int, label: str | None = None) -> dict:
     """The JSON edge of one feature row (a plain list: this runs once per edge)."""
     edge: dict = {"endpoints": [start_index, end_index]}
-    curve_type = _TYPE_OF_CODE[(row[21] > 0, row[22] > 0)]
     if curve_type == curves.QUADRATIC:
         edge["curvature"] = {"type": "quadratic", "params": [[row[2], row[3]]]}
     elif curve_type == curves.CUBIC:
         edge["curvature"] = {"type": "cubic", "params": [[row[4], row[5]], [row[6], row[7]]]}
     elif curve_type == curves.CIRCLE:
         edge["curvature"] = {"type": "circle", "params": [row[8], int(row[9] > 0), int(row[10] > 0)]}
-    label = _LABEL_OF_CODE.get((int(row[24] > 0), int(row[25] > 0), int(row[26] > 0)))
     if label is not None:
         edge["label"] = label
     return edge
@@ -229,7 +232,9 @@ def pair_stitched_edges(tags: np.ndarray) -> list[tuple[int, int]]:
     m = len(tags)
     if m < 2:
         return []
-    distance = np.linalg.norm(tags[:, None, :] - tags[None, :, :], axis=-1)  # (m, m)
+    # The norm column by column: the same sums in the same order as np.linalg.norm(..., axis=-1), without
+    # its reduction over a length-3 axis (four times the time at m ~ 60).
+    distance = np.sqrt(sum((t[:, None] - t[None, :]) ** 2 for t in tags.T))  # (m, m)
     np.fill_diagonal(distance, np.inf)
     nearest = distance.argmin(axis=1)  # (m,)
     mutual = nearest[nearest] == np.arange(m)
@@ -256,54 +261,66 @@ def decode_pattern(tensor: PatternTensor | np.ndarray) -> Specification:
     """`PatternTensor` (or bare edge features) -> GarmentCode specification with canonical names, labels and stitches.
 
     Panel placement is averaged over a panel's edges and flags are read by sign, so that a model's
-    approximate output decodes too; the result is not post-processed here (see validation).
+    approximate output decodes too; the result is not post-processed here (see validation). The panels
+    are decoded together: one array operation each over the N edges of all P panels.
     """
     if isinstance(tensor, np.ndarray):
         tensor = PatternTensor(np.asarray(tensor, dtype=np.float64), np.zeros((NUM_SLOTS, 2)))
     features = tensor.panel_edges()  # (S, E, 29)
     mask = features[..., EDGE_MASK] > 0  # (S, E)
-    occupied = [int(s) for s in np.nonzero(mask.any(axis=1))[0]]
+    slots = np.nonzero(mask.any(axis=1))[0]  # (P,) the occupied slots
+    if not len(slots):
+        return Specification.model_validate({"pattern": {"panels": {}}})
+    occupied = slots.tolist()
+    panel_features, real = features[slots], mask[slots]  # (P, E, 29), (P, E)
+    counts = real.sum(axis=1)  # (P,)
+    rows = panel_features[real]  # (N, 29) each panel's edges in order, panel after panel
+    panel_of = np.repeat(np.arange(len(slots)), counts)  # (N,)
+    first = np.cumsum(counts) - counts  # (P,) each panel's first row
 
-    decoded = {}
-    for slot in occupied:
-        rows = features[slot, mask[slot]]  # (N, 29)
-        rotation = quaternion_to_matrix(rows[:, ROTATION].mean(axis=0))
-        origin = tensor.panel_origins[slot]
-        vertices = origin + np.concatenate([np.zeros((1, 2)), np.cumsum(rows[:-1, EDGE_VECTOR], axis=0)])  # (N, 2)
-        translation = rows[:, TRANSLATION].mean(axis=0) - rotation[:, :2] @ origin
-        decoded[slot] = (rows, rotation, vertices, translation)
+    def panel_mean(columns: slice) -> np.ndarray:  # (P, c)
+        return np.add.reduceat(rows[:, columns], first, axis=0) / counts[:, None]
+
+    rotations = quaternion_to_matrix(panel_mean(ROTATION))  # (P, 3, 3)
+    origins = tensor.panel_origins[slots]  # (P, 2)
+    # Vertex k of a panel: its origin plus its first k edge vectors (the padding between adds exact zeros).
+    vectors = np.where(real[..., None], panel_features[..., EDGE_VECTOR], 0.0)  # (P, E, 2)
+    walked = np.concatenate([np.zeros((len(slots), 1, 2)), np.cumsum(vectors[:, :-1], axis=1)], axis=1)  # (P, E, 2)
+    vertices = (origins[:, None, :] + walked)[real]  # (N, 2)
+    translations = panel_mean(TRANSLATION) - np.einsum("pij,pj->pi", rotations[:, :, :2], origins)  # (P, 3)
 
     bottom = {
-        slot - panel_slots.FIRST_BOTTOM_SLOT: panel_slots.SlotPlacement(rotation, _box_center(vertices, rotation, translation), len(rows))
-        for slot, (rows, rotation, vertices, translation) in decoded.items()
+        slot - panel_slots.FIRST_BOTTOM_SLOT: panel_slots.SlotPlacement(
+            rotations[p], _box_center(vertices[first[p]:first[p] + counts[p]], rotations[p], translations[p]), int(counts[p]))
+        for p, slot in enumerate(occupied)
         if slot >= panel_slots.FIRST_BOTTOM_SLOT
     }
     names = panel_slots.slot_names(occupied, panel_slots.bottom_family(bottom))
 
+    curve_types = edge_curve_types(rows)
+    labels = [_LABEL_OF_CODE.get(code) for code in zip(*(rows[:, ATTACHMENT] > 0).astype(int).T.tolist())]
+    row_lists, vertex_lists = rows.tolist(), vertices.tolist()
+    euler = matrix_to_euler(rotations).tolist()  # (P, 3)
+    translation_lists = translations.tolist()
     panels = {}
-    for slot, (rows, rotation, vertices, translation) in decoded.items():
-        n = len(rows)
+    for p, slot in enumerate(occupied):
+        a, n = int(first[p]), int(counts[p])
         panels[names[slot]] = {
-            "translation": translation.tolist(),
-            "rotation": matrix_to_euler(rotation).tolist(),
-            "vertices": vertices.tolist(),
-            "edges": [_edge_dict(row, k, (k + 1) % n) for k, row in enumerate(rows.tolist())],
+            "translation": translation_lists[p],
+            "rotation": euler[p],
+            "vertices": vertex_lists[a:a + n],
+            "edges": [_edge_dict(row_lists[a + k], curve_types[a + k], k, (k + 1) % n, labels[a + k]) for k in range(n)],
             "label": panel_slots.panel_label(names[slot]),
         }
 
-    stitched = [
-        (slot, k)
-        for slot, (rows, *_rest) in decoded.items()
-        for k in range(len(rows))
-        if rows[k, STITCH_MASK] > 0
-    ]
-    tags = np.array([decoded[s][0][k, STITCH_TAG] for s, k in stitched]).reshape(-1, 3)
+    stitched = np.nonzero(rows[:, STITCH_MASK] > 0)[0]  # (M,) rows of stitched edges
+    edge_of = np.arange(len(rows)) - first[panel_of]  # (N,) each row's edge number in its panel
     stitches = []
-    for i, j in pair_stitched_edges(tags):
-        (slot_a, edge_a), (slot_b, edge_b) = stitched[i], stitched[j]
-        stitch: list = [{"panel": names[slot_a], "edge": edge_a}, {"panel": names[slot_b], "edge": edge_b}]
-        reverse = decoded[slot_a][0][edge_a, STITCH_REVERSE] + decoded[slot_b][0][edge_b, STITCH_REVERSE]
-        if reverse > 0:
+    for i, j in pair_stitched_edges(rows[stitched, STITCH_TAG]):
+        a, b = int(stitched[i]), int(stitched[j])
+        stitch: list = [{"panel": names[occupied[panel_of[a]]], "edge": int(edge_of[a])},
+                        {"panel": names[occupied[panel_of[b]]], "edge": int(edge_of[b])}]
+        if rows[a, STITCH_REVERSE] + rows[b, STITCH_REVERSE] > 0:
             stitch.append("right_wrong")
         stitches.append(stitch)
 
