@@ -84,8 +84,15 @@ def standardize(edge_features: np.ndarray, stats: FeatureStatistics) -> np.ndarr
 
 
 def destandardize(standardized: np.ndarray, stats: FeatureStatistics) -> np.ndarray:
-    """The inverse of `standardize` on active entries; inactive continuous entries come back 0."""
-    active = active_columns(standardized)
-    raw = np.where(active, standardized * stats.std + stats.mean, 0.0)
+    """The inverse of `standardize` on active entries; inactive continuous entries come back 0.
+
+    Only the rows of existing edges have active entries, and a decoder's output is mostly padding (a pattern
+    fills a few of the 39 slots), so those rows alone are computed."""
+    raw = np.zeros(standardized.shape)
     raw[..., rep.BINARY_COLUMNS] = standardized[..., rep.BINARY_COLUMNS]
+    edges = standardized[..., rep.EDGE_MASK] > 0  # (...,)
+    rows = standardized[edges]  # (n, 29)
+    values = np.where(active_columns(rows), rows * stats.std + stats.mean, 0.0)  # (n, 29)
+    values[:, rep.BINARY_COLUMNS] = rows[:, rep.BINARY_COLUMNS]
+    raw[edges] = values
     return raw

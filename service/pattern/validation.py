@@ -133,44 +133,38 @@ def _panel_structure_problems(name: str, panel: Panel) -> list[Problem]:
     if len(panel.edges) < 3:
         problems.append(Problem(f"{where}.edges", f"a panel needs at least 3 edges, it has {len(panel.edges)}"))
     num_vertices = len(panel.vertices)
-    for k, edge in enumerate(panel.edges):
-        if not all(0 <= v < num_vertices for v in edge.endpoints):
-            problems.append(Problem(f"{where}.edges.{k}.endpoints", f"{list(edge.endpoints)} is outside the {num_vertices} vertices"))
+    endpoints = [edge.endpoints for edge in panel.edges]
+    for k, (start, end) in enumerate(endpoints):
+        if not (0 <= start < num_vertices and 0 <= end < num_vertices):
+            problems.append(Problem(f"{where}.edges.{k}.endpoints", f"{[start, end]} is outside the {num_vertices} vertices"))
     if problems:
         return problems
 
-    edges = panel.edges
-    for k, edge in enumerate(edges):
-        following = edges[(k + 1) % len(edges)]
-        if edge.endpoints[1] != following.endpoints[0]:
-            problems.append(Problem(
-                f"{where}.edges.{k}",
-                f"the loop is open: edge {k} ends at vertex {edge.endpoints[1]}, "
-                f"edge {(k + 1) % len(edges)} starts at vertex {following.endpoints[0]}",
-            ))
-    used = {v for e in edges for v in e.endpoints}
-    if len(used) != len(edges):
-        problems.append(Problem(f"{where}.edges", "the edges must visit each vertex of the loop exactly once"))
-
-    vertices = panel.vertices
-    for k, edge in enumerate(edges):
-        (x0, y0), (x1, y1) = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
+    edges, vertices, count = panel.edges, panel.vertices, len(endpoints)
+    open_loop: list[Problem] = []  # reported first, then whether each vertex is visited once, then each edge's own
+    for k, (edge, (start, end)) in enumerate(zip(edges, endpoints)):
+        following = endpoints[(k + 1) % count][0]
+        if end != following:
+            open_loop.append(Problem(
+                f"{where}.edges.{k}", f"the loop is open: edge {k} ends at vertex {end}, edge {(k + 1) % count} starts at vertex {following}"))
+        (x0, y0), (x1, y1) = vertices[start], vertices[end]
         chord = math.hypot(x1 - x0, y1 - y0)
-        at = f"{where}.edges.{k}"
         if chord < MIN_EDGE_LENGTH_CM:
-            problems.append(Problem(at, f"zero-length edge ({chord:.2g} cm)"))
+            problems.append(Problem(f"{where}.edges.{k}", f"zero-length edge ({chord:.2g} cm)"))
         c = edge.curvature
         if c is None:
             continue
         if not _finite([c.params[0]] if c.type == "circle" else chain.from_iterable(c.params)):
-            problems.append(Problem(f"{at}.curvature", "curvature parameters must be finite numbers"))
+            problems.append(Problem(f"{where}.edges.{k}.curvature", "curvature parameters must be finite numbers"))
         elif c.type == "circle":
             radius = c.params[0]
             if radius <= 0:
-                problems.append(Problem(f"{at}.curvature", f"circle radius must be positive, it is {radius}"))
+                problems.append(Problem(f"{where}.edges.{k}.curvature", f"circle radius must be positive, it is {radius}"))
             elif radius < chord / 2 * (1 - 1e-6) - 1e-6:
-                problems.append(Problem(f"{at}.curvature", f"circle radius {radius:.4g} cm is shorter than half the chord ({chord / 2:.4g} cm)"))
-    return problems
+                problems.append(Problem(f"{where}.edges.{k}.curvature", f"circle radius {radius:.4g} cm is shorter than half the chord ({chord / 2:.4g} cm)"))
+    if len({v for pair in endpoints for v in pair}) != count:
+        open_loop.append(Problem(f"{where}.edges", "the edges must visit each vertex of the loop exactly once"))
+    return open_loop + problems
 
 
 def _outline_problems(name: str, points: np.ndarray, crossings: list[tuple[int, int]]) -> list[Problem]:
