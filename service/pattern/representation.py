@@ -196,7 +196,7 @@ def encode_pattern(spec: Specification, max_edges: int | None = MAX_EDGES) -> Pa
                 raise RepresentationError(f"stitch {number}: no edge {side.edge} in panel {side.panel!r}")
             starts_3d, ends_3d = world_ends[side.panel]
             points += [starts_3d[side.edge], ends_3d[side.edge]]
-        tag = np.mean(points, axis=0)
+        tag = (points[0] + points[1] + points[2] + points[3]) / 4  # np.mean's sum and division, without its array
         reverse = 1.0 if stitch_is_right_wrong(stitch) else -1.0
         for side in sides:
             row = features[slots[side.panel], side.edge]

@@ -75,11 +75,15 @@ def compute_statistics(edge_features: list[np.ndarray] | np.ndarray, min_std: fl
 
 
 def standardize(edge_features: np.ndarray, stats: FeatureStatistics) -> np.ndarray:
-    """(..., 29) raw features -> standardized features (inactive continuous entries 0)."""
-    active = active_columns(edge_features)
-    scaled = (edge_features - stats.mean) / stats.std
-    out = np.where(active, scaled, 0.0)
+    """(..., 29) raw features -> standardized features (inactive continuous entries 0); as `destandardize`, only
+    the rows of existing edges are computed."""
+    out = np.zeros(edge_features.shape)
     out[..., rep.BINARY_COLUMNS] = edge_features[..., rep.BINARY_COLUMNS]
+    edges = edge_features[..., rep.EDGE_MASK] > 0  # (...,)
+    rows = edge_features[edges]  # (n, 29)
+    values = np.where(active_columns(rows), (rows - stats.mean) / stats.std, 0.0)  # (n, 29)
+    values[:, rep.BINARY_COLUMNS] = rows[:, rep.BINARY_COLUMNS]
+    out[edges] = values
     return out
 
 
