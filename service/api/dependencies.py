@@ -19,8 +19,6 @@ from .settings import Settings
 
 # The dependencies are `async` although they never wait: FastAPI runs a plain `def` dependency in its thread
 # pool, and a request of /encode had a dozen such hops (about 10 ms of its p50, benchmarks/service_bench.py).
-# Each reads the application's state from the request itself rather than from another dependency: solving
-# a dependency costs FastAPI ~40 us, and chained ones made up a third of the HTTP layer's time of /decode.
 
 
 async def get_settings(request: Request) -> Settings:
@@ -41,24 +39,23 @@ async def get_admission(request: Request) -> Admission:
     return admission
 
 
-async def get_autoencoder(request: Request) -> PatternAutoEncoderRuntime:
-    models = await get_models(request)
+async def get_autoencoder(models: Annotated[LoadedModels, Depends(get_models)]) -> PatternAutoEncoderRuntime:
     if models.autoencoder is None:
         raise ModelNotLoaded(f"auto-encoder model not loaded: {models.unavailable.get('pattern-autoencoder', 'unknown reason')}")
     return models.autoencoder
 
 
-async def request_deadline(request: Request) -> float:
+async def request_deadline(settings: Annotated[Settings, Depends(get_settings)]) -> float:
     """When this request must be answered, in the event loop's clock (one value per request: dependencies are cached)."""
-    return asyncio.get_running_loop().time() + request.app.state.settings.request_timeout_s
+    return asyncio.get_running_loop().time() + settings.request_timeout_s
 
 
 _api_key_header = APIKeyHeader(name="X-API-Key", auto_error=False,
                                description="needed only when the service is started with API_KEY set")
 
 
-async def require_api_key(request: Request, key: Annotated[str | None, Security(_api_key_header)] = None) -> None:
-    settings: Settings = request.app.state.settings
+async def require_api_key(settings: Annotated[Settings, Depends(get_settings)],
+                    key: Annotated[str | None, Security(_api_key_header)] = None) -> None:
     if settings.api_key is None:
         return
     if key is None or not hmac.compare_digest(key.encode(), settings.api_key.encode()):
