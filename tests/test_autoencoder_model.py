@@ -189,3 +189,24 @@ def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(
     decoder = {k: v for k, v in tuned["model"].items() if k.startswith("decoder.")}
     assert all(torch.equal(v, start.state_dict()[k]) for k, v in encoder.items())
     assert any(not torch.equal(v, start.state_dict()[k]) for k, v in decoder.items())
+
+
+def test_self_attention_loads_multihead_attention_weights_and_computes_the_same():
+    from model_export.ae.model import NUM_SLOTS, SelfAttention
+
+    torch.manual_seed(0)
+    reference = torch.nn.MultiheadAttention(32, 4, batch_first=True).eval()
+    attention = SelfAttention(32, 4, NUM_SLOTS).eval()
+    attention.load_state_dict(reference.state_dict())  # the checkpoints of nn.MultiheadAttention load as they are
+    x = torch.randn(3, NUM_SLOTS, 32)
+    with torch.no_grad():
+        torch.testing.assert_close(attention(x), reference(x, x, x, need_weights=False)[0], atol=1e-6, rtol=1e-5)
+
+
+def test_the_exported_decoder_has_no_shape_arithmetic(tmp_path):
+    import onnx
+
+    model = PatternAutoEncoder(AE_Tiny()).eval()
+    _, decoder_path = export_onnx(model, tmp_path)
+    ops = [node.op_type for node in onnx.load(str(decoder_path)).graph.node]
+    assert "Shape" not in ops and "Gather" not in ops  # reshapes by constant sizes only
