@@ -92,8 +92,8 @@ class PatternAutoEncoderRuntime:
     def decode_outputs(self, latents: np.ndarray) -> np.ndarray:
         """Latents (B, T, d), rounded to the code grid and clipped to [-1, 1] -> raw features (B, R, 29), flags as logits."""
         codes = np.clip(self.quantize(np.asarray(latents, dtype=np.float64)), -1.0, 1.0).astype(np.float32)
-        out = self.decoder.run(None, {"latent": codes})[0].astype(np.float64)
-        return destandardize(out, self.stats)
+        out = self.decoder.run(None, {"latent": codes})[0]  # (B, R, 29) float32
+        return destandardize(out, self.stats)  # float64: the products with the statistics promote it
 
     def decode_latent(self, latent) -> DecodedPattern:
         """Latent (T, d) -> a repaired, validated pattern (or the problems that remain)."""

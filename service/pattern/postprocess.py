@@ -50,9 +50,14 @@ def repair_edge_features(edge_features: np.ndarray, repairs: list[str] | None = 
     feasible arcs, outlines that do not fold over themselves (unless `untangle` is False) and mutually paired
     stitches. All panels are repaired together (one array operation each), the rare reorderings per slot;
     padding rows only get their stitch columns cleared."""
+    return _repair_in_place(np.array(edge_features, dtype=np.float64, copy=True), repairs, untangle)
+
+
+def _repair_in_place(f: np.ndarray, repairs: list[str] | None, untangle: bool) -> np.ndarray:
+    """`repair_edge_features` on an array of its own (R, 29) float64, which it changes and returns."""
     repairs = repairs if repairs is not None else []
-    max_edges = edge_features.shape[0] // rep.NUM_SLOTS
-    f = np.array(edge_features, dtype=np.float64, copy=True).reshape(rep.NUM_SLOTS, max_edges, rep.NUM_FEATURES)
+    max_edges = f.shape[0] // rep.NUM_SLOTS
+    f = f.reshape(rep.NUM_SLOTS, max_edges, rep.NUM_FEATURES)
     # A pattern fills a few of the 39 slots: the operations below run on those alone.
     occupied = np.nonzero((f[..., rep.EDGE_MASK] > 0).any(axis=1))[0]  # (S',) slot numbers
     f[occupied] = _repaired_panels(f[occupied], occupied, repairs, untangle)
@@ -404,7 +409,7 @@ def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
     validation finds folded over are untangled (the same outlines `untangle_outline` would check), then the
     pattern is decoded and validated again."""
     repairs: list[str] = []
-    repaired = repair_edge_features(binarize(edge_features), repairs, untangle=False)
+    repaired = _repair_in_place(binarize(edge_features), repairs, untangle=False)  # binarize's copy is repaired
     if not (repaired[:, rep.EDGE_MASK] > 0).any():
         return DecodedPattern(None, [Problem("pattern", "the decoder produced no panel")], repairs)
     try:
