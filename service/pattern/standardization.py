@@ -74,29 +74,25 @@ def compute_statistics(edge_features: list[np.ndarray] | np.ndarray, min_std: fl
     return FeatureStatistics(mean, std, len(edge_features))
 
 
-def standardize(edge_features: np.ndarray, stats: FeatureStatistics) -> np.ndarray:
-    """(..., 29) raw features -> standardized features (inactive continuous entries 0); as `destandardize`, only
-    the rows of existing edges are computed."""
-    out = np.zeros(edge_features.shape)
-    out[..., rep.BINARY_COLUMNS] = edge_features[..., rep.BINARY_COLUMNS]
-    edges = edge_features[..., rep.EDGE_MASK] > 0  # (...,)
-    rows = edge_features[edges]  # (n, 29)
-    values = np.where(active_columns(rows), (rows - stats.mean) / stats.std, 0.0)  # (n, 29)
+def _map_edge_rows(features: np.ndarray, continuous) -> np.ndarray:
+    """(..., 29) -> (..., 29) float64: the binary columns as they are, the active continuous entries mapped by
+    `continuous` (rows (n, 29) -> (n, 29)), inactive ones 0. Only the rows of existing edges have active entries,
+    and a decoder's output is mostly padding (a pattern fills a few of the 39 slots), so those alone are mapped."""
+    out = np.zeros(features.shape)
+    out[..., rep.BINARY_COLUMNS] = features[..., rep.BINARY_COLUMNS]
+    edges = features[..., rep.EDGE_MASK] > 0  # (...,)
+    rows = features[edges]  # (n, 29)
+    values = np.where(active_columns(rows), continuous(rows), 0.0)  # (n, 29)
     values[:, rep.BINARY_COLUMNS] = rows[:, rep.BINARY_COLUMNS]
     out[edges] = values
     return out
 
 
-def destandardize(standardized: np.ndarray, stats: FeatureStatistics) -> np.ndarray:
-    """The inverse of `standardize` on active entries; inactive continuous entries come back 0.
+def standardize(edge_features: np.ndarray, stats: FeatureStatistics) -> np.ndarray:
+    """(..., 29) raw features -> standardized features (inactive continuous entries 0)."""
+    return _map_edge_rows(edge_features, lambda rows: (rows - stats.mean) / stats.std)
 
-    Only the rows of existing edges have active entries, and a decoder's output is mostly padding (a pattern
-    fills a few of the 39 slots), so those rows alone are computed."""
-    raw = np.zeros(standardized.shape)
-    raw[..., rep.BINARY_COLUMNS] = standardized[..., rep.BINARY_COLUMNS]
-    edges = standardized[..., rep.EDGE_MASK] > 0  # (...,)
-    rows = standardized[edges]  # (n, 29)
-    values = np.where(active_columns(rows), rows * stats.std + stats.mean, 0.0)  # (n, 29)
-    values[:, rep.BINARY_COLUMNS] = rows[:, rep.BINARY_COLUMNS]
-    raw[edges] = values
-    return raw
+
+def destandardize(standardized: np.ndarray, stats: FeatureStatistics) -> np.ndarray:
+    """The inverse of `standardize` on active entries; inactive continuous entries come back 0."""
+    return _map_edge_rows(standardized, lambda rows: rows * stats.std + stats.mean)
