@@ -148,8 +148,9 @@ class _Outline:
         for rows in present:
             n = len(rows)
             vertices = np.concatenate([np.zeros((1, 2)), np.cumsum(rows[:-1, rep.EDGE_VECTOR], axis=0)])  # as decode_pattern
-            edges = [rep._edge_dict(row, kind, k, (k + 1) % n) for k, (row, kind) in enumerate(zip(rows.tolist(), rep.edge_curve_types(rows)))]  # as decode_pattern
-            kinds += [e["curvature"]["type"] if "curvature" in e else curves.STRAIGHT for e in edges]
+            types = rep.edge_curve_types(rows)
+            edges = [rep._edge_dict(row, kind, k, (k + 1) % n) for k, (row, kind) in enumerate(zip(rows.tolist(), types))]  # as decode_pattern
+            kinds += types
             params += [e["curvature"]["params"] if "curvature" in e else None for e in edges]
             starts.append(vertices)
             ends.append(np.concatenate([vertices[1:], vertices[:1]]))  # np.roll, at a fifth of its overhead
