@@ -20,7 +20,6 @@ import torch.nn.functional as F
 from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 
 
-
 @dataclass
 class AutoEncoderConfig:
     """Sizes of the auto-encoder; `latent_tokens x latent_dim` is the latent shape."""
