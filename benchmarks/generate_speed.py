@@ -53,7 +53,7 @@ def main() -> None:
         t0 = time.perf_counter()
         conditional, unconditional = generator.condition_feeds(request)
         t1 = time.perf_counter()
-        x0 = guided_sample(generator.denoiser, initial_noise(k, 0, 0)[None], conditional, unconditional, args.steps, args.guidance,
+        x0 = guided_sample(generator.denoiser, initial_noise(k, 0, 0, generator.denoiser.token_shape)[None], conditional, unconditional, args.steps, args.guidance,
                            generator.denoiser.clip_x0)
         t2 = time.perf_counter()
         latent = generator.autoencoder.quantize(np.clip(x0 * generator.denoiser.latent_scale, -1, 1)).reshape(generator.autoencoder.latent_shape)

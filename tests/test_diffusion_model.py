@@ -100,3 +100,14 @@ def test_torch_and_onnx_sample_the_same_latent(tmp_path, conditions):
     path = tmp_path / "dit.onnx"
     names = export_denoiser(model, path)
     assert sampler_parity(model, path, names, steps=6) < 1e-3
+
+
+def test_the_slot_tokens_are_as_wide_as_the_autoencoder_makes_them():
+    cfg = DiT_Tiny()
+    cfg.slot_values = 96  # an auto-encoder with 16 groups of 6 values per slot
+    model = randomized(PatternDiT(cfg))
+    x, t, text, mask = inputs()
+    with torch.no_grad():
+        out = model(torch.randn(2, 39, 96), t, text, mask)
+    assert out.shape == (2, 39, 96)
+    assert count_flops_per_step(cfg) > count_flops_per_step(DiT_Tiny())

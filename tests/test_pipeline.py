@@ -103,3 +103,24 @@ def test_the_feeds_without_the_sketch_are_those_of_the_request_without_it(genera
         assert got.keys() == expected.keys()
         for key in expected:
             np.testing.assert_array_equal(got[key], expected[key])
+
+
+def test_the_generator_refuses_an_autoencoder_of_another_latent_space(generators):
+    from service.inference.pipeline import check_latent_space
+
+    generator = generators[1]
+    check_latent_space(generator.denoiser, generator.autoencoder)  # the installed pair: the same latent space
+    assert generator.denoiser.token_shape == (39, 48)
+
+    class OtherEncoder:  # the installed auto-encoder with another encoder file: another latent space
+        name, version, latent_shape = "pattern-autoencoder", "9.9.9", generator.autoencoder.latent_shape
+        entry = {"files": {**generator.autoencoder.entry["files"], "encoder_float": {"path": "x.onnx", "sha256": "0" * 64}}}
+
+    with pytest.raises(ModelUnavailable, match="trained on the codes of pattern-autoencoder 1.0.0, not of the installed 9.9.9"):
+        check_latent_space(generator.denoiser, OtherEncoder)
+
+    class WiderLatent(OtherEncoder):  # a latent the denoiser's slot tokens cannot hold
+        latent_shape = (624, 6)
+
+    with pytest.raises(ModelUnavailable, match=r"slot tokens \[39, 48\], which do not hold the latent \[624, 6\]"):
+        check_latent_space(generator.denoiser, WiderLatent)

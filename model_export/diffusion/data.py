@@ -1,6 +1,7 @@
 """Training arrays of the diffusion model, from a built dataset and the committed ONNX models.
 
-    latents (N, 39, 48) float32   the auto-encoder's codes of each pattern, slot tokens (312 x 6 -> 39 x 48)
+    latents (N, 39, S) float32    the auto-encoder's codes of each pattern, slot tokens (39 G x d -> 39 x G d;
+                                  1.x: 312 x 6 -> 39 x 48)
     text (N, K, L, 384) float16   the text encoder's token features of K captions each; text_mask (N, K, L)
     null_text (L, 384), null_mask (L,)   the features of the empty prompt: the unconditional input of guidance
     sketches (N, 2, V, 128, 128) uint8, body (N, 26) float32, validation (N,) bool
@@ -21,18 +22,12 @@ from model_export.dataset import load_dataset
 from service.inference.autoencoder import PatternAutoEncoderRuntime, reference_file
 from service.inference.models import MODEL_DIR
 from service.inference.text_encoder import TextEncoderRuntime
-
-NUM_SLOTS, SLOT_VALUES = 39, 48
+from service.pattern.representation import NUM_SLOTS
 
 
 def slot_tokens(latent: np.ndarray) -> np.ndarray:
-    """(..., 312, 6) auto-encoder latent -> (..., 39, 48) slot tokens (slot-major, as the AE lays them out)."""
-    return latent.reshape(*latent.shape[:-2], NUM_SLOTS, SLOT_VALUES)
-
-
-def latent_from_slots(tokens: np.ndarray) -> np.ndarray:
-    """(..., 39, 48) -> (..., 312, 6)."""
-    return tokens.reshape(*tokens.shape[:-2], NUM_SLOTS * 8, 6)
+    """(..., 39 G, d) auto-encoder latent -> (..., 39, G d) slot tokens (slot-major, as the AE lays them out)."""
+    return latent.reshape(*latent.shape[:-2], NUM_SLOTS, -1)
 
 
 @dataclass
@@ -48,6 +43,17 @@ class DiffusionData:
     validation: np.ndarray
     captions: list[list[str]]
     attributes: list[dict]
+    latent_space: dict  # the auto-encoder whose codes these latents are (`latent_space_of`)
+
+
+def latent_space_of(autoencoder: PatternAutoEncoderRuntime) -> dict:
+    """What fixes a latent space: the float encoder file that made the codes (its sha256), with its version and
+    shape. A generator records it; the service refuses to pair it with an auto-encoder of another space."""
+    return {
+        "autoencoder_version": autoencoder.version,
+        "encoder_sha256": reference_file(autoencoder.entry["files"], "encoder")["sha256"],
+        "latent_shape": list(autoencoder.latent_shape),
+    }
 
 
 def encode_texts(encoder: TextEncoderRuntime, prompts: list[str], batch: int = 64) -> tuple[np.ndarray, np.ndarray]:
@@ -83,7 +89,7 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
         features = built["edge_features"][:n]
         for start in tqdm(range(0, n, 32), desc="latents", unit="batch"):
             rows.append(autoencoder.quantize(autoencoder.encode_features(features[start : start + 32])))
-        latents = slot_tokens(np.concatenate(rows).astype(np.float32))  # (N, 39, 48)
+        latents = slot_tokens(np.concatenate(rows).astype(np.float32))  # (N, 39, S)
         np.save(latent_cache, latents)
 
     captions = built["captions"][:n]
@@ -115,4 +121,5 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
         validation=np.array(built["index"]["validation"][:n], dtype=bool),
         captions=captions,
         attributes=built["attributes"][:n],
+        latent_space=latent_space_of(autoencoder),
     )

@@ -13,10 +13,11 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from model_export.diffusion.model import NUM_SLOTS, SLOT_VALUES, DiTConfig, PatternDiT, count_flops_per_step
+from model_export.diffusion.model import DiTConfig, PatternDiT, count_flops_per_step
 from service.conditions.sketch import SKETCH_SIZE
 from service.inference.models import MODEL_DIR, sha256_of, set_model_entry
 from service.inference.pipeline import DIFFUSION, guided_sample, initial_noise
+from service.pattern.representation import NUM_SLOTS
 
 DENOISER_FILE = "dit_denoiser.onnx"
 TEXT_INPUTS = ["latent", "timestep", "text_features", "text_mask"]
@@ -31,7 +32,7 @@ def load_checkpoint(path: str | Path) -> tuple[PatternDiT, dict]:
 
 
 def example_inputs(model: PatternDiT, batch: int = 2, tokens: int = 12) -> tuple[torch.Tensor, ...]:
-    inputs = [torch.randn(batch, NUM_SLOTS, SLOT_VALUES), torch.full((batch,), 500, dtype=torch.int64),
+    inputs = [torch.randn(batch, NUM_SLOTS, model.cfg.slot_values), torch.full((batch,), 500, dtype=torch.int64),
               torch.randn(batch, tokens, 384), torch.ones(batch, tokens, dtype=torch.bool)]
     if model.cfg.with_conditions:
         inputs += [torch.rand(batch, 2, SKETCH_SIZE, SKETCH_SIZE), torch.ones(batch), torch.randn(batch, 26)]
@@ -86,7 +87,7 @@ def parity_feeds(model: PatternDiT, seed: int = 0) -> tuple[dict, dict]:
 def sampler_parity(model: PatternDiT, onnx_path: str | Path, names: list[str], steps: int = 12, guidance: float = 3.0) -> float:
     """Max |torch - onnx| of the sampled latent (scaled units) for one seed, through the numpy sampler."""
     conditional, unconditional = parity_feeds(model)
-    noise = initial_noise(7, 0, 0)[None]
+    noise = initial_noise(7, 0, 0, (NUM_SLOTS, model.cfg.slot_values))[None]
     a = guided_sample(TorchDenoiser(model, names), noise, conditional, unconditional, steps, guidance)
     b = guided_sample(OnnxDenoiser(onnx_path), noise, conditional, unconditional, steps, guidance)
     return float(np.abs(a - b).max())
@@ -99,6 +100,12 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
     names = export_denoiser(model, path)
     parity = sampler_parity(model, path, names)
     cfg = ckpt["config"]
+    latent_space = ckpt.get("latent_space")
+    if latent_space is None:  # checkpoints before session 9 did not record it: all were trained on the 1.x encoder
+        from model_export.diffusion.data import latent_space_of
+        from service.inference.autoencoder import PatternAutoEncoderRuntime
+
+        latent_space = latent_space_of(PatternAutoEncoderRuntime(model_dir, reference=True))
     entry = {
         "name": DIFFUSION,
         "version": version,
@@ -108,6 +115,7 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
         "prediction": "v",
         "schedule": "cosine, 1000 steps; DDIM trailing",
         "latent_scale": float(ckpt["latent_scale"]),
+        "latent_space": latent_space,
         "clip_x0": 1.0,
         "model_config": model.cfg.to_dict(),
         "flops_per_call": count_flops_per_step(model.cfg),

@@ -1,12 +1,12 @@
 """The latent diffusion transformer (PixArt-alpha style DiT) over the auto-encoder's latent.
 
-The auto-encoder's latent (312, 6) is 39 panel slots x 8 groups x 6 values; the DiT's tokens are the 39 slots,
-each the 48 values of its slot, so attention runs over panels (a cheap sequence: the sampler must run in
-well under a second on two CPU cores).
+The auto-encoder's latent (39 G, d) is 39 panel slots x G groups x d values (1.x: 312 x 6, G = 8); the DiT's
+tokens are the 39 slots, each the S = G d values of its slot (`slot_values`, 48 for 1.x), so attention runs over
+panels (a cheap sequence: the sampler must run in well under a second on two CPU cores).
 
-    x (B, 39, 48) noisy latent, t (B,) timestep, text (B, L, 384) token features + mask (B, L)
+    x (B, 39, S) noisy latent, t (B,) timestep, text (B, L, 384) token features + mask (B, L)
     [step 2] sketch (B, 2, 128, 128) front/back, sketch_present (B,), body (B, 26) normalized measurements
-    -> v (B, 39, 48)
+    -> v (B, 39, S)
 
 Step 1 (text): adaLN-single timestep modulation, self-attention over slots, cross-attention to the text tokens.
 Step 2 (sketch + body): embedders and a light fusion transformer make F_bs (B, 39, D), which is normalized to
@@ -23,9 +23,8 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 from service.conditions.sketch import SKETCH_SIZE
+from service.pattern.representation import NUM_SLOTS
 
-NUM_SLOTS = 39
-SLOT_VALUES = 48  # 8 groups x 6 latent values
 TEXT_WIDTH = 384
 BODY_VALUES = 26
 SKETCH_VIEWS = 2
@@ -40,6 +39,7 @@ class DiTConfig:
     fusion_depth: int = 2  # the light transformer that fuses sketch and body tokens
     sketch_channels: int = 32
     with_conditions: bool = False  # step 2 modules present
+    slot_values: int = 48  # values per slot token: the auto-encoder's groups x latent_dim (1.x: 8 x 6)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -217,7 +217,7 @@ class PatternDiT(nn.Module):
         super().__init__()
         self.cfg = cfg
         d = cfg.width
-        self.x_embedder = nn.Linear(SLOT_VALUES, d)
+        self.x_embedder = nn.Linear(cfg.slot_values, d)
         self.pos_embed = nn.Parameter(torch.zeros(1, NUM_SLOTS, d))
         self.t_embedder = TimestepEmbedder(d)
         self.t_block = nn.Sequential(nn.SiLU(), nn.Linear(d, 6 * d))  # adaLN-single: one modulation for all blocks
@@ -225,7 +225,7 @@ class PatternDiT(nn.Module):
         self.blocks = nn.ModuleList(DiTBlock(cfg) for _ in range(cfg.depth))
         self.final_norm = nn.LayerNorm(d, elementwise_affine=False, eps=1e-6)
         self.final_table = nn.Parameter(torch.randn(2, d) / d**0.5)
-        self.final = nn.Linear(d, SLOT_VALUES)
+        self.final = nn.Linear(d, cfg.slot_values)
         self.fusion = SketchBodyFusion(cfg) if cfg.with_conditions else None
         self.initialize_weights()
 
@@ -279,7 +279,7 @@ class PatternDiT(nn.Module):
             if index == 0 and self.fusion is not None:
                 h = normalized_residual(self.fusion(sketch, sketch_present, body), h)  # (B, 39, D)
         shift, scale = (self.final_table[None] + t_emb[:, None]).chunk(2, dim=1)  # (B, 1, D) each
-        return self.final(modulate(self.final_norm(h), shift, scale))  # (B, 39, 48)
+        return self.final(modulate(self.final_norm(h), shift, scale))  # (B, 39, S)
 
 
 def count_flops_per_step(cfg: DiTConfig, text_tokens: int = 32) -> int:
@@ -290,7 +290,7 @@ def count_flops_per_step(cfg: DiTConfig, text_tokens: int = 32) -> int:
     per_block += 2 * n * n * d  # scores and weighted sum
     per_block += n * 2 * d * d + L * 2 * d * d + 2 * n * L * d  # cross-attention q+proj, kv of text, attention
     per_block += n * 2 * d * hidden  # MLP
-    total = cfg.depth * per_block + n * SLOT_VALUES * d * 2 + L * (TEXT_WIDTH * d + d * d) + d * 6 * d
+    total = cfg.depth * per_block + n * cfg.slot_values * d * 2 + L * (TEXT_WIDTH * d + d * d) + d * 6 * d
     if cfg.with_conditions:
         tokens = SKETCH_VIEWS * (SKETCH_SIZE // 16) ** 2 + 1
         c = cfg.sketch_channels

@@ -94,7 +94,7 @@ class Batches:
         return out
 
     def noised(self, rows: np.ndarray, rng: np.random.Generator, t: np.ndarray | None = None):
-        x0 = torch.from_numpy(self.data.latents[rows] / self.scale)  # (B, 39, 48)
+        x0 = torch.from_numpy(self.data.latents[rows] / self.scale)  # (B, 39, S)
         t = rng.integers(0, TRAIN_TIMESTEPS, len(rows)) if t is None else t
         noise = torch.from_numpy(rng.standard_normal(x0.shape).astype(np.float32))
         abar = self.abar[torch.from_numpy(t)][:, None, None]  # (B, 1, 1)
@@ -132,15 +132,21 @@ def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed:
     return sum(losses) / max(1, len(rows))
 
 
-def build_model(cfg: TrainConfig) -> tuple[PatternDiT, float | None, dict | None]:
-    """The model of this step, and (for step 2) the latent scale and history of step 1."""
+def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float | None, dict | None]:
+    """The model of this step, and (for step 2) the latent scale and history of step 1. `slot_values` is the
+    width of the data's slot tokens (the auto-encoder's groups x latent_dim), which the model must match."""
     if cfg.step == 1:
-        return PatternDiT(cfg.model_config()), None, None
+        model_cfg = cfg.model_config()
+        model_cfg.slot_values = slot_values
+        return PatternDiT(model_cfg), None, None
     if not cfg.init_from:
         raise ValueError("step 2 needs init_from: the step-1 checkpoint")
     ckpt = torch.load(cfg.init_from, map_location="cpu", weights_only=False)
     model = PatternDiT(DiTConfig(**ckpt["model_config"]))
     model.load_state_dict(ckpt["model"])
+    if model.cfg.slot_values != slot_values:
+        raise ValueError(f"the step-1 checkpoint {cfg.init_from} takes slot tokens of {model.cfg.slot_values} values, "
+                         f"the auto-encoder in {cfg.model_dir} makes {slot_values}: train step 1 on this auto-encoder first")
     model.add_conditions()
     return model, float(ckpt["latent_scale"]), ckpt
 
@@ -156,7 +162,7 @@ def train(cfg: TrainConfig) -> dict:
     if len(val_rows) == 0:  # tiny sets (tests): validate on the training rows
         val_rows = train_rows[: max(1, len(train_rows) // 4)]
 
-    model, step1_scale, _ = build_model(cfg)
+    model, step1_scale, _ = build_model(cfg, data.latents.shape[-1])
     latent_scale = step1_scale or float(data.latents[train_rows].std())
     params = model.parameters() if cfg.step == 1 else model.step2_parameters()
     if cfg.step == 2:
@@ -185,6 +191,7 @@ def train(cfg: TrainConfig) -> dict:
                 "model_config": model.cfg.to_dict(),
                 "history": history,
                 "latent_scale": latent_scale,
+                "latent_space": data.latent_space,
                 "elapsed_s": elapsed_before + time.time() - start,
                 "train_ids": [data.ids[i] for i in train_rows],
             },

@@ -92,16 +92,37 @@ class DenoiserRuntime:
         self.conditions = list(self.entry["conditions"])  # e.g. ["text"] or ["text", "sketch", "body"]
         self.latent_scale = float(self.entry["latent_scale"])
         self.clip_x0 = float(self.entry.get("clip_x0", 1.0)) / self.latent_scale
+        self.token_shape = tuple(self.session.get_inputs()[0].shape[1:])  # (39, S): slots x values per slot
+        # The auto-encoder whose codes the denoiser learned (exports before session 9 did not record it).
+        self.latent_space = self.entry.get("latent_space")
 
     def __call__(self, x: np.ndarray, t: np.ndarray, feeds: dict[str, np.ndarray]) -> np.ndarray:
-        """x (B, 39, 48), t (B,) -> v (B, 39, 48); `feeds` holds the condition inputs for the batch."""
+        """x (B, 39, S), t (B,) -> v (B, 39, S); `feeds` holds the condition inputs for the batch."""
         feed = {"latent": x.astype(np.float32), "timestep": t.astype(np.int64)}
         feed.update({k: v for k, v in feeds.items() if k in self.inputs})
         return self.session.run(None, feed)[0]
 
 
-def initial_noise(seed: int, sample: int, attempt: int, shape=(39, 48)) -> np.ndarray:
-    """x_T of one sample: fixed by (seed, sample index, attempt), float32."""
+def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
+    """A denoiser and an auto-encoder work together only in the latent space the denoiser was trained in: the same
+    encoder file made its training codes, and its slot tokens hold the decoder's latent. Anything else would
+    decode noise, so it is refused at load, naming both."""
+    from .autoencoder import reference_file
+    from .models import ModelUnavailable
+
+    size = int(np.prod(denoiser.token_shape))
+    if size != int(np.prod(autoencoder.latent_shape)):
+        raise ModelUnavailable(f"{DIFFUSION} {denoiser.entry['version']} samples slot tokens {list(denoiser.token_shape)}, "
+                               f"which do not hold the latent {list(autoencoder.latent_shape)} of {autoencoder.name} {autoencoder.version}")
+    space = denoiser.latent_space
+    encoder = reference_file(autoencoder.entry["files"], "encoder")["sha256"]
+    if space is not None and space["encoder_sha256"] != encoder:
+        raise ModelUnavailable(f"{DIFFUSION} {denoiser.entry['version']} was trained on the codes of {autoencoder.name} "
+                               f"{space['autoencoder_version']}, not of the installed {autoencoder.version}: export both together")
+
+
+def initial_noise(seed: int, sample: int, attempt: int, shape: tuple[int, int]) -> np.ndarray:
+    """x_T of one sample, (39, S) float32: fixed by (seed, sample index, attempt)."""
     return np.random.default_rng([seed, sample, attempt]).standard_normal(shape).astype(np.float32)
 
 
@@ -116,7 +137,7 @@ def guided_sample(
 ) -> np.ndarray:
     """DDIM with classifier-free guidance, conditional and unconditional passes batched in one call.
 
-    noise (B, 39, 48); condition dicts hold arrays of batch B. Returns x_0 (B, 39, 48) in scaled latent units.
+    noise (B, 39, S); condition dicts hold arrays of batch B. Returns x_0 (B, 39, S) in scaled latent units.
     `denoiser(x, t, feeds) -> v` is the ONNX session here and the torch model in the parity test.
     """
     from .scheduler import DDIMScheduler
@@ -127,7 +148,7 @@ def guided_sample(
     x = noise.astype(np.float64)
     for index, t in enumerate(scheduler.timesteps):
         v = denoiser(np.concatenate([x, x]).astype(np.float32), np.full(2 * b, t, dtype=np.int64), feeds).astype(np.float64)
-        v = v[b:] + guidance * (v[:b] - v[b:])  # (B, 39, 48)
+        v = v[b:] + guidance * (v[:b] - v[b:])  # (B, 39, S)
         x = scheduler.step(v, index, x)
     return x
 
@@ -158,6 +179,7 @@ class PatternGenerator:
         self.denoiser = DenoiserRuntime(model_dir, threads)
         # The service passes the auto-encoder it already loaded: one copy of it per worker.
         self.autoencoder = autoencoder if autoencoder is not None else PatternAutoEncoderRuntime(model_dir, threads)
+        check_latent_space(self.denoiser, self.autoencoder)
         self.text_encoder = TextEncoderRuntime(model_dir, threads)
         self.sketch_size = SKETCH_SIZE
         self.sketch_reader = None
@@ -255,13 +277,13 @@ class PatternGenerator:
         return [spec for _, spec in best]
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
-        """Latents (n, 312, 6) on the code grid for the given sample indices and their attempt numbers."""
+        """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers."""
         conditional, unconditional = feeds
         n = len(indices)
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
-        noise = np.stack([initial_noise(request.seed, i, a) for i, a in zip(indices, attempts)])  # (n, 39, 48)
+        noise = np.stack([initial_noise(request.seed, i, a, self.denoiser.token_shape) for i, a in zip(indices, attempts)])  # (n, 39, S)
         x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance, self.denoiser.clip_x0)
-        latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 312, 6)
+        latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 39 G, d)
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
 
 
