@@ -166,7 +166,8 @@ def cmd_engine(args) -> int:
                                            limit=args.limit, variant=args.variant)
     else:
         with tqdm(total=args.n, desc="engine sample", unit="garment") as bar:
-            report = sample.sample_garments(args.n, args.seed, out, Path(args.space), max(args.bodies, 1), progress=bar)
+            report = sample.sample_garments(args.n, args.seed, out, Path(args.space), max(args.bodies, 1), progress=bar,
+                                            mean_body=args.mean_body)
     print(report.summary())
     return 0
 
@@ -234,6 +235,8 @@ def register(commands) -> None:
     s.add_argument("--bodies", type=int, default=0, help="sampled bodies per design (0 with --designs: each design's own body)")
     s.add_argument("--space", default=str(DEFAULT_SPACE), help="GarmentCode's design space (design_params/default.yaml)")
     s.add_argument("--limit", type=int, default=0, help="with --designs: only the first N designs (by id)")
+    s.add_argument("--mean-body", action="store_true", help="random designs on the mean body, where all of "
+                   "GarmentCodeData's shared samples are (instead of sampled bodies)")
     s.add_argument("--variant", choices=sorted(VARIANTS), help="with --designs: re-make this edit of each design "
                    "(hooded-top: the upper garment alone, sleeved, with a hood)")
     s.set_defaults(run=cmd_engine)

@@ -254,3 +254,17 @@ def test_body_variants_stay_on_their_designs_side_of_the_split():
     for i in ids:
         assert is_validation_id(f"{i}_b0") == is_validation_id(f"{i}_b17") == is_validation_id(i)
         assert is_validation_id(f"{i}_hooded_top_b0") == is_validation_id(i)
+
+
+@needs_space
+def test_sampler_on_the_mean_body_puts_every_garment_on_it(tmp_path):
+    from service.conditions.body import complete_measurements
+
+    report = sample_garments(3, seed=2, out_dir=tmp_path, mean_body=True)
+    assert report.written == 3
+    mean = complete_measurements({})
+    for folder in tmp_path.iterdir():
+        body = load_yaml(folder / f"{folder.name}_body_measurements.yaml")["body"]
+        assert all(abs(body[name] - value) < 1e-9 for name, value in mean.items())
+    with pytest.raises(ValueError, match="one body"):
+        sample_garments(1, seed=2, out_dir=tmp_path / "x", bodies_per_design=2, mean_body=True)

@@ -1,8 +1,9 @@
 # Step 1 of generator 2 (session 9 on): DiT-S as in diffusion_text.yaml, over the latent of auto-encoder 2
 # (624 x 6: 39 slot tokens of 16 x 6 = 96 values; `slot_values` follows the auto-encoder), trained on the
-# conditioned set of step 2 (the shared samples and the engine's body-varied re-makes, runs/dataset3), with the
-# candidate models of `bash scripts/candidate_models.sh runs/models_ae2` (auto-encoder 2 exported there).
-dataset_dir: runs/dataset3
+# shared samples plus 7,000 random engine designs on the mean body (runs/dataset4, scripts/generator2_data.sh:
+# 3.5 times the designs of step 1 so far), with the candidate models of
+# `bash scripts/candidate_models.sh runs/models_ae2` (auto-encoder 2 exported there).
+dataset_dir: runs/dataset4
 model_dir: runs/models_ae2
 out_dir: runs/dit2_text
 step: 1

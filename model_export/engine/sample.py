@@ -9,6 +9,7 @@ choice). Draws the engine cannot make into a valid pattern are counted by reason
 from __future__ import annotations
 
 import copy
+import itertools
 import json
 import time
 from collections import Counter
@@ -19,7 +20,7 @@ from typing import Any, Iterator
 import numpy as np
 import yaml
 
-from service.conditions.body import sample_bodies
+from service.conditions.body import complete_measurements, sample_bodies
 
 from ..data import load_yaml, read_design_values
 from .component import ImpossibleDesign, UnsupportedDesign
@@ -105,14 +106,17 @@ def write_sample(out_dir: Path, sample_id: str, spec: dict, design: dict, body: 
 
 
 def sample_garments(n: int, seed: int, out_dir: Path, space_path: Path = DEFAULT_SPACE, bodies_per_design: int = 1,
-                    max_draws_per_garment: int = 50, progress=None) -> SampleReport:
-    """`n` valid garments from random designs, each design on `bodies_per_design` sampled bodies."""
+                    max_draws_per_garment: int = 50, progress=None, mean_body: bool = False) -> SampleReport:
+    """`n` valid garments from random designs, each design on `bodies_per_design` sampled bodies, or with
+    `mean_body` once on the mean body (where all of GarmentCodeData's shared samples are)."""
     if not Path(space_path).exists():
         raise FileNotFoundError(f"design space {space_path} not found: pass --space (GarmentCode's design_params/default.yaml)")
+    if mean_body and bodies_per_design != 1:
+        raise ValueError("the mean body is one body: bodies_per_design must be 1 with mean_body")
     space = load_yaml(space_path)
     rng = np.random.default_rng(seed)
     report, draw = SampleReport(), 0
-    bodies = body_stream(seed + 1)
+    bodies = itertools.repeat(complete_measurements({})) if mean_body else body_stream(seed + 1)
     while report.written < n and draw < n * max_draws_per_garment:
         design = sample_design(space, rng)
         for k in range(bodies_per_design):
