@@ -53,7 +53,8 @@ def test_the_build_is_deterministic(small_source, built, tmp_path):
 @needs_shared_data
 def test_both_training_steps_run_resume_and_export_a_sampler_that_matches_torch(built, tmp_path):
     from model_export.diffusion.export import export_diffusion
-    from model_export.diffusion.train import TrainConfig, train
+    from model_export.diffusion.train import TrainConfig, build_model, train
+    from service.inference.models import read_manifest
 
     common = dict(dataset_dir=str(built), model="DiT-Tiny", batch_size=4, warmup_steps=2, eval_interval=3, threads=1)
     step1 = TrainConfig(out_dir=str(tmp_path / "text"), step=1, max_steps=4, **common)
@@ -69,7 +70,14 @@ def test_both_training_steps_run_resume_and_export_a_sampler_that_matches_torch(
     frozen = [k for k in before if k.startswith("blocks.0.mlp")]
     assert all(torch.equal(before[k], ckpt["model"][k]) for k in frozen)  # step 2 leaves the MLPs alone
 
+    # The checkpoint names the latent space it learned (the installed float encoder), the export carries it on.
+    installed = read_manifest()["models"]["pattern-autoencoder"]["files"]["encoder_float"]["sha256"]
+    assert ckpt["latent_space"]["encoder_sha256"] == installed and ckpt["model_config"]["slot_values"] == 48
+    with pytest.raises(ValueError, match="takes slot tokens of 48 values"):
+        build_model(step2, slot_values=96)  # step 2 on another auto-encoder's latent: refused
+
     model_dir = tmp_path / "models"
     shutil.copytree("service/models", model_dir)
     entry = export_diffusion(result["checkpoint"], model_dir)
     assert entry["conditions"] == ["text", "sketch", "body"] and entry["parity_max_abs"] < 1e-3
+    assert entry["latent_space"] == ckpt["latent_space"]
