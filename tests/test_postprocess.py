@@ -209,3 +209,16 @@ def test_dropping_candidates_that_cannot_win_chooses_the_same_move_as_bisecting_
         if chosen is not None:
             assert chosen[:2] == expected[:2]
             np.testing.assert_array_equal(chosen[2].rows, expected[2].rows)
+
+
+def test_a_stitch_whose_decoded_tags_disagree_by_centimetres_is_kept(skirt_spec):
+    """A decoder's two tags of one stitch differ (a median 8.4 cm for auto-encoder 1.1.1): still one stitch."""
+    features = rep.encode_pattern(skirt_spec).edge_features.copy()
+    stitched = np.nonzero(features[:, rep.STITCH_MASK] > 0)[0]
+    pairs = rep.pair_stitched_edges(features[stitched, rep.STITCH_TAG])
+    a, b = stitched[pairs[0][0]], stitched[pairs[0][1]]
+    features[a, rep.STITCH_TAG] += [5.0, 0.0, 0.0]
+    features[b, rep.STITCH_TAG] -= [0.0, 5.0, 0.0]  # the two tags 7.1 cm apart
+    decoded = decode_and_validate(features)
+    assert decoded.valid and len(decoded.specification.pattern.stitches) == 2
+    assert not any("without a partner" in r for r in decoded.repairs)

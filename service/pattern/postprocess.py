@@ -22,7 +22,11 @@ from .spec import Specification
 from .panel_slots import slot_of
 from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections_of, validate_specification
 
-MAX_STITCH_TAG_DISTANCE_CM = 6.0  # two stitched edges further apart than this are not one stitch
+# Two stitched edges whose tags are further apart than this are not one stitch. The tags of a true pair are equal;
+# a decoder's are not: on the validation split, auto-encoder 1.1.1's two tags of a stitch it flagged on both edges
+# are a median 8.4 cm apart where 6 cm freed them (386 of its 399 missed stitches). 15 cm keeps most of them
+# (Stitch Acc 95.2 -> 97.6%) for 32 more wrong pairs among 8,252 stitches (docs/results.md, session 9).
+MAX_STITCH_TAG_DISTANCE_CM = 15.0
 
 
 @dataclass
