@@ -119,3 +119,13 @@ def test_approximate_stitch_tags_still_pair_closest_first():
     tags = np.array([[0.0, 0, 0], [0.4, 0, 0], [10.0, 0, 0], [10.3, 0, 0], [0.5, 0.2, 0], [20.0, 0, 0]])
     pairs = rep.pair_stitched_edges(tags)
     assert (2, 3) in pairs and len(pairs) == 3 and len({i for p in pairs for i in p}) == 6
+
+
+def test_stitch_pairing_weighs_where_the_edges_are_against_imprecise_tags():
+    """Two stitches whose decoded tags lie closer across the stitches than within them: the tags alone pair the
+    wrong edges; the edges' 3D midpoints (a true pair's tag is their mean) pair the right ones."""
+    tags = np.array([[0.0, 9.0, 0.0], [0.0, -1.0, 0.0], [0.0, 11.0, 0.0], [0.0, 21.0, 0.0]])
+    midpoints = np.array([[-30.0, 0.0, 0.0], [30.0, 0.0, 0.0], [-30.0, 20.0, 0.0], [30.0, 20.0, 0.0]])
+    assert rep.pair_stitched_edges(tags) == [(0, 2), (1, 3)]
+    assert rep.pair_stitched_edges(tags, midpoints, geometry_weight=0.25) == [(0, 1), (2, 3)]
+    assert rep.pair_stitched_edges(tags, midpoints, geometry_weight=0.25, max_cost=12.0) == []  # each costs 12.5

@@ -22,11 +22,14 @@ from .spec import Specification
 from .panel_slots import slot_of
 from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections_of, validate_specification
 
-# Two stitched edges whose tags are further apart than this are not one stitch. The tags of a true pair are equal;
-# a decoder's are not: on the validation split, auto-encoder 1.1.1's two tags of a stitch it flagged on both edges
-# are a median 8.4 cm apart where 6 cm freed them (386 of its 399 missed stitches). 15 cm keeps most of them
-# (Stitch Acc 95.2 -> 97.6%) for 32 more wrong pairs among 8,252 stitches (docs/results.md, session 9).
-MAX_STITCH_TAG_DISTANCE_CM = 15.0
+# How decoded stitches are paired (`rep.pair_stitched_edges`). A decoder's two tags of one stitch are not equal: on
+# the validation split auto-encoder 1.1.1's are a median 8.4 cm apart where both edges are flagged, and a 6 cm
+# limit freed 386 of its 399 missed stitches. The cost adds, at a quarter weight, how far the tags lie from the mean
+# of the two edges' decoded 3D midpoints (where a true pair's tag is), and pairs costing up to 30 cm are kept:
+# chosen on 300 engine designs the model never saw, then on the validation split Stitch Acc 95.2 -> 98.2% with
+# 112 wrong pairs among 8,252 stitches against 63 (docs/results.md, session 9).
+STITCH_GEOMETRY_WEIGHT = 0.25
+MAX_STITCH_COST_CM = 30.0
 
 
 @dataclass
@@ -383,15 +386,27 @@ def untangle_outline(rows: np.ndarray, repairs: list[str], where: str = "panel")
     return outline.rows
 
 
+def _edge_midpoints(f: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """World midpoints (k, 3) cm of the edges in `rows` of repaired features (R, 29). After the geometric repairs
+    a panel has one placement and its outline starts at the placement's origin, so an edge's midpoint is the sum
+    of the edge vectors before it and half its own, rotated and translated."""
+    g = f.reshape(rep.NUM_SLOTS, -1, rep.NUM_FEATURES)
+    vectors = g[..., rep.EDGE_VECTOR] * (g[..., rep.EDGE_MASK] > 0)[..., None]  # (S, E, 2), padding rows 0
+    local = (np.cumsum(vectors, axis=1) - vectors / 2).reshape(-1, 2)[rows]  # (k, 2) in the panel's plane
+    rotation = quaternion_to_matrix(f[rows, rep.ROTATION])  # (k, 3, 3)
+    return np.einsum("kij,kj->ki", rotation[:, :, :2], local) + f[rows, rep.TRANSLATION]  # (k, 3)
+
+
 def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
-    """Pair stitched edges mutually by their tags; give each pair one tag and one reverse flag; free the rest."""
+    """Pair stitched edges mutually by their tags and positions; give each pair one tag and one reverse flag;
+    free the rest."""
     stitched = np.nonzero((f[:, rep.EDGE_MASK] > 0) & (f[:, rep.STITCH_MASK] > 0))[0]
     f[f[:, rep.EDGE_MASK] < 0, rep.STITCH_MASK] = -1.0
     paired = np.zeros(len(f), dtype=bool)
-    pairs = np.array(rep.pair_stitched_edges(f[stitched, rep.STITCH_TAG]), dtype=np.int64).reshape(-1, 2)  # (P, 2)
+    pairs = rep.pair_stitched_edges(f[stitched, rep.STITCH_TAG], _edge_midpoints(f, stitched), STITCH_GEOMETRY_WEIGHT,
+                                    MAX_STITCH_COST_CM)
+    pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)  # (P, 2)
     a, b = stitched[pairs[:, 0]], stitched[pairs[:, 1]]  # (P,) rows of each pair's two edges
-    close = np.linalg.norm(f[a, rep.STITCH_TAG] - f[b, rep.STITCH_TAG], axis=1) <= MAX_STITCH_TAG_DISTANCE_CM  # (P,)
-    a, b = a[close], b[close]
     tag = (f[a, rep.STITCH_TAG] + f[b, rep.STITCH_TAG]) / 2  # (P', 3)
     reverse = np.where(f[a, rep.STITCH_REVERSE] + f[b, rep.STITCH_REVERSE] > 0, 1.0, -1.0)  # (P',)
     for rows in (a, b):

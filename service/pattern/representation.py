@@ -227,14 +227,26 @@ def _edge_dict(row: list[float], curve_type: str, start_index: int, end_index: i
     return edge
 
 
-def pair_stitched_edges(tags: np.ndarray) -> list[tuple[int, int]]:
-    """Pair stitched edges (m, 3) by their tags: mutual nearest neighbours first, then the closest remaining pairs."""
+def pair_stitched_edges(tags: np.ndarray, midpoints: np.ndarray | None = None, geometry_weight: float = 0.0,
+                        max_cost: float = np.inf) -> list[tuple[int, int]]:
+    """Pair stitched edges (m, 3) by their tags: mutual nearest neighbours first, then the closest remaining pairs;
+    pairs that cost more than `max_cost` are not formed.
+
+    The cost of a pair is the distance of its two tags. A tag is the mean of both stitched edges' 3D endpoints, so
+    with the edges' own 3D midpoints (m, 3) a pair's tags should also lie at the mean of its two midpoints:
+    `geometry_weight` adds that disagreement (cm, both tags summed). Exact tags (a specification's) cost 0 either way.
+    """
     m = len(tags)
     if m < 2:
         return []
     # The norm column by column: the same sums in the same order as np.linalg.norm(..., axis=-1), without
     # its reduction over a length-3 axis (four times the time at m ~ 60).
     distance = np.sqrt(sum((t[:, None] - t[None, :]) ** 2 for t in tags.T))  # (m, m)
+    if midpoints is not None and geometry_weight:
+        center = [(c[:, None] + c[None, :]) / 2 for c in midpoints.T]  # 3 x (m, m): each pair's mean midpoint
+        distance = distance + geometry_weight * (
+            np.sqrt(sum((t[:, None] - c) ** 2 for t, c in zip(tags.T, center)))  # (m, m) first tag to the centre
+            + np.sqrt(sum((t[None, :] - c) ** 2 for t, c in zip(tags.T, center))))  # second tag to the centre
     np.fill_diagonal(distance, np.inf)
     nearest = distance.argmin(axis=1)  # (m,)
     mutual = nearest[nearest] == np.arange(m)
@@ -249,7 +261,7 @@ def pair_stitched_edges(tags: np.ndarray) -> list[tuple[int, int]]:
             if not paired[a] and not paired[b]:
                 paired[a] = paired[b] = True
                 pairs.append((int(rest[a]), int(rest[b])))
-    return sorted(pairs)
+    return sorted((i, j) for i, j in pairs if distance[i, j] <= max_cost)
 
 
 def _box_center(vertices: np.ndarray, rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:
