@@ -243,10 +243,11 @@ def pair_stitched_edges(tags: np.ndarray, midpoints: np.ndarray | None = None, g
     # its reduction over a length-3 axis (four times the time at m ~ 60).
     distance = np.sqrt(sum((t[:, None] - t[None, :]) ** 2 for t in tags.T))  # (m, m)
     if midpoints is not None and geometry_weight:
-        center = [(c[:, None] + c[None, :]) / 2 for c in midpoints.T]  # 3 x (m, m): each pair's mean midpoint
-        distance = distance + geometry_weight * (
-            np.sqrt(sum((t[:, None] - c) ** 2 for t, c in zip(tags.T, center)))  # (m, m) first tag to the centre
-            + np.sqrt(sum((t[None, :] - c) ** 2 for t, c in zip(tags.T, center))))  # second tag to the centre
+        # |t_i - (c_i + c_j) / 2| = |(2 t_i - c_i) - c_j| / 2: the distance of edge j's midpoint to where edge i's
+        # tag puts its partner's, halved; the pair's disagreement is that from both sides.
+        partner = 2 * tags - midpoints  # (m, 3) where each edge's tag puts its partner's midpoint
+        miss = np.sqrt(sum((u[:, None] - c[None, :]) ** 2 for u, c in zip(partner.T, midpoints.T)))  # (m, m)
+        distance = distance + geometry_weight * (miss + miss.T) / 2
     np.fill_diagonal(distance, np.inf)
     nearest = distance.argmin(axis=1)  # (m,)
     mutual = nearest[nearest] == np.arange(m)
