@@ -19,7 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from model_export.dataset import load_dataset
-from service.inference.autoencoder import PatternAutoEncoderRuntime, reference_file
+from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
 from service.inference.models import MODEL_DIR
 from service.inference.text_encoder import TextEncoderRuntime
 from service.pattern.representation import NUM_SLOTS
@@ -46,16 +46,6 @@ class DiffusionData:
     latent_space: dict  # the auto-encoder whose codes these latents are (`latent_space_of`)
 
 
-def latent_space_of(autoencoder: PatternAutoEncoderRuntime) -> dict:
-    """What fixes a latent space: the float encoder file that made the codes (its sha256), with its version and
-    shape. A generator records it; the service refuses to pair it with an auto-encoder of another space."""
-    return {
-        "autoencoder_version": autoencoder.version,
-        "encoder_sha256": reference_file(autoencoder.entry["files"], "encoder")["sha256"],
-        "latent_shape": list(autoencoder.latent_shape),
-    }
-
-
 def encode_texts(encoder: TextEncoderRuntime, prompts: list[str], batch: int = 64) -> tuple[np.ndarray, np.ndarray]:
     """Token features (n, L, 384) float16 padded to the longest prompt, mask (n, L) bool."""
     chunks = []
@@ -78,7 +68,8 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
     n = len(built["index"]["ids"]) if not limit else min(limit, len(built["index"]["ids"]))
     autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: torch's codes
     text_encoder = TextEncoderRuntime(model_dir)
-    ae_tag = reference_file(autoencoder.entry["files"], "encoder")["sha256"][:12]
+    latent_space = latent_space_of(autoencoder)
+    ae_tag = latent_space["encoder_sha256"][:12]
     te_tag = text_encoder.entry["files"]["model"]["sha256"][:12]
 
     latent_cache = dataset_dir / f"latents_{ae_tag}_{n}.npy"
@@ -121,5 +112,5 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
         validation=np.array(built["index"]["validation"][:n], dtype=bool),
         captions=captions,
         attributes=built["attributes"][:n],
-        latent_space=latent_space_of(autoencoder),
+        latent_space=latent_space,
     )

@@ -102,8 +102,7 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
     cfg = ckpt["config"]
     latent_space = ckpt.get("latent_space")
     if latent_space is None:  # checkpoints before session 9 did not record it: all were trained on the 1.x encoder
-        from model_export.diffusion.data import latent_space_of
-        from service.inference.autoencoder import PatternAutoEncoderRuntime
+        from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
 
         latent_space = latent_space_of(PatternAutoEncoderRuntime(model_dir, reference=True))
     entry = {

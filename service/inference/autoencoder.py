@@ -35,6 +35,16 @@ def reference_file(files: dict, role: str) -> dict:
     return files.get(f"{role}_float", files[role])
 
 
+def latent_space_of(autoencoder) -> dict:
+    """What fixes an auto-encoder's latent space: the float encoder file that makes its codes (its sha256), with
+    its version and latent shape. A generator records the space it learned; the service pairs it with no other."""
+    return {
+        "autoencoder_version": autoencoder.version,
+        "encoder_sha256": reference_file(autoencoder.entry["files"], "encoder")["sha256"],
+        "latent_shape": list(autoencoder.latent_shape),
+    }
+
+
 class LatentShapeError(ValueError):
     """A latent whose shape or values the decoder cannot take."""
 
