@@ -51,3 +51,17 @@ def test_onnx_export_matches_torch_and_int8_keeps_the_sentence_meaning(tmp_path)
     a, b = pooled(committed, mask), pooled(reference, mask)
     cosine = (a * b).sum(1) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
     assert cosine.min() > 0.999
+
+
+def test_training_features_encode_each_distinct_caption_once_in_the_callers_order(runtime):
+    from model_export.diffusion.data import encode_texts
+
+    prompts = [PROMPTS[0], PROMPTS[1], PROMPTS[0], PROMPTS[2], PROMPTS[1]]
+    features, mask = encode_texts(runtime, prompts, batch=2)
+    assert features.shape[:2] == mask.shape and len(features) == len(prompts) and features.dtype == np.float16
+    np.testing.assert_array_equal(features[0], features[2])
+    np.testing.assert_array_equal(mask[1], mask[4])
+    for row, prompt in enumerate(prompts):
+        alone, alone_mask = runtime.encode([prompt])
+        n = int(alone_mask.sum())
+        assert mask[row].sum() == n and np.abs(features[row, :n].astype(np.float32) - alone[0, :n]).max() < 2e-3

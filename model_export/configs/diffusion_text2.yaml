@@ -3,6 +3,8 @@
 # on the mean body (runs/dataset4, scripts/generator2_data.sh: 3.5 times the designs step 1 had), so that a
 # prompt maps to more than the 2,493 training designs of the shared set. Resumable: rerun to continue.
 # (Auto-encoder 2, session 9, was not better enough to retrain on: docs/results.md.)
+# Started for 6,000 steps / 170 min; shortened at step 1,935 (48.8 min) to 4,400 / 118 so that step 2 fits the
+# same session: both budgets were then at 41% of the cosine, so the learning rate stepped from 2.4e-4 to 1.9e-4.
 dataset_dir: runs/dataset4
 model_dir: service/models
 out_dir: runs/dit2_text
@@ -13,8 +15,8 @@ batch_size: 128
 learning_rate: 0.0003
 min_learning_rate: 0.00001
 warmup_steps: 200
-max_steps: 6000
-max_minutes: 170
+max_steps: 4400
+max_minutes: 118
 eval_interval: 100
 text_drop: 0.1
 threads: 2

@@ -47,19 +47,23 @@ class DiffusionData:
 
 
 def encode_texts(encoder: TextEncoderRuntime, prompts: list[str], batch: int = 64) -> tuple[np.ndarray, np.ndarray]:
-    """Token features (n, L, 384) float16 padded to the longest prompt, mask (n, L) bool."""
+    """Token features (n, L, 384) float16 padded to the longest prompt, mask (n, L) bool. Each distinct prompt is
+    encoded once: captions repeat across samples (a design's body-varied re-makes share its captions)."""
+    distinct = list(dict.fromkeys(prompts))
     chunks = []
-    for start in tqdm(range(0, len(prompts), batch), desc="text features", unit="batch"):
-        chunks.append(encoder.encode(prompts[start : start + batch]))
+    for start in tqdm(range(0, len(distinct), batch), desc="text features", unit="batch"):
+        chunks.append(encoder.encode(distinct[start : start + batch]))
     length = max(f.shape[1] for f, _ in chunks)
-    features = np.zeros((len(prompts), length, 384), dtype=np.float16)
-    mask = np.zeros((len(prompts), length), dtype=bool)
+    features = np.zeros((len(distinct), length, 384), dtype=np.float16)
+    mask = np.zeros((len(distinct), length), dtype=bool)
     row = 0
     for f, m in chunks:
         features[row : row + len(f), : f.shape[1]] = f
         mask[row : row + len(f), : f.shape[1]] = m
         row += len(f)
-    return features, mask
+    row_of = {prompt: i for i, prompt in enumerate(distinct)}
+    rows = np.fromiter((row_of[p] for p in prompts), dtype=np.int64, count=len(prompts))
+    return features[rows], mask[rows]  # (n, L, 384), (n, L)
 
 
 def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODEL_DIR, limit: int = 0) -> DiffusionData:
