@@ -60,7 +60,7 @@ def recognise(generator: PatternGenerator, name: str, style: str, seed: int, ste
     if validate_specification(spec):
         return None, "invalid"
     try:
-        attributes = pattern_attributes(spec)
+        attributes = pattern_attributes(spec, decoded=True)
     except Exception as error:  # noqa: BLE001 - a pattern the reader cannot read is a result to count, not a crash
         return None, f"unreadable ({type(error).__name__}: {error})"
     return checked_properties(attributes), "ok"

@@ -76,7 +76,8 @@ def cmd_evaluate_generate(args) -> int:
 
         manifest = read_manifest(args.model_dir)
         metrics = manifest["models"][DIFFUSION].setdefault("metrics", {})
-        metrics[",".join(conditions) + (" (bare)" if args.bare else "")] = {**result["metrics"], "attributes": result["attributes"], "split": args.split,
+        metrics[",".join(conditions) + (" (bare)" if args.bare else "")] = {**result["metrics"], "attributes": result["attributes"],
+                                         "attributes_design": result["attributes_design"], "split": args.split,
                                          "data": str(args.data), "steps": args.steps, "guidance": args.guidance}
         write_manifest(manifest, args.model_dir)
     return 0

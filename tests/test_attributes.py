@@ -263,3 +263,31 @@ def test_design_attributes_accept_a_whole_design_file_and_a_partial_design():
     design = make_design("Shirt", "Pants")
     assert design_attributes({"design": copy.deepcopy(design)}) == design_attributes(design)
     assert design_attributes({}).kind is None and design_attributes({}).bottom == "none"
+
+
+@needs_shared_data
+def test_decoded_tops_are_read_symmetric_within_the_decoders_error_and_exact_ones_keep_the_exact_threshold():
+    """A decoded pattern's halves differ by the auto-encoder's error: read as a decoded pattern, the reconstructions
+    of symmetric validation tops are symmetric (at the exact threshold, nearly all would read asymmetric), and a
+    pattern whose sleeve exists on one side only is asymmetric either way."""
+    from model_export.data import split_samples
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+
+    autoencoder = PatternAutoEncoderRuntime()
+    symmetric, exact, read_decoded, read_exact = 0, 0, 0, 0
+    for sample in split_samples(find_samples(GARMENTCODEDATA))[1][:120]:
+        if design_attributes(sample.load_design()).asymmetric is not False:
+            continue
+        decoded = autoencoder.reconstruct(sample.load_pattern())
+        if not decoded.valid or pattern_attributes(decoded.specification, decoded=True).asymmetric is None:
+            continue
+        symmetric += 1
+        read_decoded += pattern_attributes(decoded.specification, decoded=True).asymmetric is False
+        read_exact += pattern_attributes(decoded.specification).asymmetric is False
+        exact += pattern_attributes(sample.load_pattern(), decoded=True).asymmetric is False
+    assert symmetric >= 40
+    assert read_decoded >= 0.85 * symmetric and read_exact <= 0.5 * symmetric, (symmetric, read_decoded, read_exact)
+    assert exact == symmetric
+    one_sleeve = next(s for s in find_samples(GARMENTCODEDATA)
+                      if (d := design_attributes(s.load_design())).asymmetric and (d.sleeve_length == "sleeveless") != (d.left_sleeve_length == "sleeveless"))
+    assert pattern_attributes(one_sleeve.load_pattern(), decoded=True).asymmetric is True

@@ -3,8 +3,9 @@
 For each sample, generate from its own conditions (a caption of its design, its clean front/back drawing, its
 body) through the runtime pipeline and score the result against the sample's real pattern: the Table-2
 metrics of the auto-encoder, the failure rate, attribute accuracy (attributes read back from the generated
-geometry versus the design's) and diversity across seeds (share of seed pairs whose patterns differ in panel
-set, and the mean latent distance between seeds).
+geometry versus what was asked: the prompt's, as issue 5 defines it, and versus the design's whole description,
+the stricter figure of sessions 1-10) and diversity across seeds (share of seed pairs whose patterns differ in
+panel set, and the mean latent distance between seeds).
 """
 
 from __future__ import annotations
@@ -16,8 +17,8 @@ from tqdm import tqdm
 
 from model_export.data import Sample
 from model_export.dataset import CAPTIONS_PER_SAMPLE, sample_body, sample_design, sample_rng
-from service.conditions.attributes import attribute_agreement, design_attributes, pattern_attributes
-from service.conditions.captions import caption_variants
+from service.conditions.attributes import GarmentAttributes, attribute_agreement, design_attributes, pattern_attributes
+from service.conditions.captions import caption_variants, prompt_attributes
 from service.conditions.sketch import StrokeStyle, draped_views, draw_outlines, preprocess_sketch
 from service.inference.pipeline import GenerationFailed, GenerationRequest, PatternGenerator
 from service.pattern.metrics import ReconstructionScores
@@ -43,6 +44,13 @@ def sample_request(sample: Sample, conditions: tuple[str, ...], seed: int, steps
     return request, attributes
 
 
+def asked_attributes(request: GenerationRequest, design: GarmentAttributes) -> GarmentAttributes:
+    """What a generation was asked for: the attributes its prompt states (a caption names about half of a
+    design's; what it leaves out, the generator is free to choose), or without a prompt the design's own (a
+    sketch shows the whole garment)."""
+    return prompt_attributes(request.prompt) if request.prompt else design
+
+
 def panel_set(spec) -> frozenset:
     return frozenset(spec.pattern.panels)
 
@@ -56,7 +64,8 @@ def evaluate_generation(
     diversity_seeds: int = 3,
 ) -> dict:
     scores = ReconstructionScores()
-    agreement: dict[str, list[bool]] = {}
+    agreement: dict[str, list[bool]] = {}  # per attribute, generated vs asked (`asked_attributes`)
+    agreement_design: dict[str, list[bool]] = {}  # per attribute, generated vs the design's whole description
     differing_pairs, pairs, latent_distances, failed = 0, 0, [], []
     for sample in tqdm(samples, desc="evaluate generate", unit="pattern", disable=not sys.stderr.isatty()):
         request, attributes = sample_request(sample, conditions, seed=0, steps=steps, guidance=guidance)
@@ -67,8 +76,11 @@ def evaluate_generation(
             failed.append(sample.sample_id)
             continue
         scores.add(sample.load_pattern(), generated, True, sample.sample_id)
-        for name, same in attribute_agreement(pattern_attributes(generated), attributes).items():
+        found = pattern_attributes(generated, decoded=True)
+        for name, same in attribute_agreement(found, asked_attributes(request, attributes)).items():
             agreement.setdefault(name, []).append(bool(same))
+        for name, same in attribute_agreement(found, attributes).items():
+            agreement_design.setdefault(name, []).append(bool(same))
         if diversity_seeds > 1:
             latents = [generator.autoencoder.encode_latent(generated)]
             sets = [panel_set(generated)]
@@ -87,10 +99,19 @@ def evaluate_generation(
                     latent_distances.append(float(np.abs(latents[a] - latents[b]).mean()))
     metrics = scores.summary()
     per_attribute = {name: float(np.mean(values)) for name, values in agreement.items()}
-    metrics["attribute_accuracy"] = float(np.mean([v for values in agreement.values() for v in values])) if agreement else 0.0
+    metrics["attribute_accuracy"] = _mean_agreement(agreement)
+    metrics["attribute_accuracy_design"] = _mean_agreement(agreement_design)
     metrics["diversity_panel_sets"] = differing_pairs / pairs if pairs else 0.0
     metrics["diversity_latent_l1"] = float(np.mean(latent_distances)) if latent_distances else 0.0
-    return {"metrics": metrics, "attributes": per_attribute, "failures": scores.failure_ids + failed}
+    return {"metrics": metrics, "attributes": per_attribute,
+            "attributes_design": {name: float(np.mean(values)) for name, values in agreement_design.items()},
+            "failures": scores.failure_ids + failed}
+
+
+def _mean_agreement(agreement: dict[str, list[bool]]) -> float:
+    """The share of all (pattern, attribute) comparisons that agree (0 when none was made)."""
+    values = [v for values in agreement.values() for v in values]
+    return float(np.mean(values)) if values else 0.0
 
 
 def format_generation_metrics(metrics: dict, attributes: dict) -> str:
@@ -99,9 +120,9 @@ def format_generation_metrics(metrics: dict, attributes: dict) -> str:
         f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
         f"Panel L2 {m['panel_l2_cm']:.3f} cm, Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
         f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%, "
-        f"attribute accuracy {100 * m['attribute_accuracy']:.1f}%, diversity: {100 * m['diversity_panel_sets']:.0f}% of seed pairs "
+        f"attribute accuracy {100 * m['attribute_accuracy']:.1f}% (of the whole design {100 * m.get('attribute_accuracy_design', 0.0):.1f}%), diversity: {100 * m['diversity_panel_sets']:.0f}% of seed pairs "
         f"differ in panels, latent L1 {m['diversity_latent_l1']:.3f}"
     )
     if attributes:
-        text += "\n  attributes: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in sorted(attributes.items()))
+        text += "\n  attributes asked for: " + ", ".join(f"{k} {100 * v:.1f}%" for k, v in sorted(attributes.items()))
     return text

@@ -305,6 +305,12 @@ DART_TIP_DEG = 320.0  # a dart's tip turns the outline almost fully back (Garmen
 MIDLINE_CM = 0.5  # a round neckline's arc is centred on the body's midline (world x = 0)
 SQUARE_NECK_DEG = 0.5  # a square neckline drops vertically from the shoulder; a trapezoid's slants
 ASYMMETRY_SHARE = 0.015  # halves of a top whose panel areas or perimeters differ by more are asymmetric
+# The same for a decoded pattern (the generator's, read by the garment check and the evaluation): its halves
+# differ by a median 11% on symmetric designs (the auto-encoder's error, 1.1.1), so 1.5% called 88% of them
+# asymmetric. 0.3 was chosen on the reconstructions of 335 training tops (session 11): read right 15.5% -> 93.4%
+# (exact patterns at 0.3 would be 96.7%: a third of the asymmetric designs differ only in a neckline, by 8-30%);
+# on the validation split's reconstructions 12.0% -> 91.1%.
+DECODED_ASYMMETRY_SHARE = 0.3
 HIGH_LOW_SHARE = 0.96  # a skirt whose front is shorter than this share of its back is high-low (pencil backs: 1-3% longer)
 SLIT_CONTINUES_DEG = 25.0  # an open stretch of a side seam continues the seam's direction (a hem meets it at ~90)
 RADIAL_SAMPLES = 96  # points per curved edge where a skirt's radial length is read
@@ -533,7 +539,7 @@ def _half_signature(g: _Geometry, side: str) -> np.ndarray:
     return np.array(values)
 
 
-def _top_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
+def _top_fields(g: _Geometry, body: BodyLengths, asymmetry_share: float) -> dict[str, Any]:
     torso = [n for side in SIDES for n in _torso(side) if n in g.panels]
     if not torso:
         return {"top": NONE}
@@ -554,7 +560,7 @@ def _top_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
     fields["back_neckline"] = _neckline(g, "right_btorso", "right_collar")
     if all(n in g.panels for side in SIDES for n in _torso(side)):
         right, left = _half_signature(g, "right"), _half_signature(g, "left")
-        fields["asymmetric"] = bool(np.max(np.abs(right - left) / np.maximum(np.maximum(right, left), 1.0)) > ASYMMETRY_SHARE)
+        fields["asymmetric"] = bool(np.max(np.abs(right - left) / np.maximum(np.maximum(right, left), 1.0)) > asymmetry_share)
     return fields
 
 
@@ -759,10 +765,13 @@ def _bottom_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
     return fields
 
 
-def pattern_attributes(spec: Specification, body: BodyLengths = MEAN_BODY) -> GarmentAttributes:
-    """The attributes read back from a pattern's geometry (panels, labels, stitches, lengths against `body`)."""
+def pattern_attributes(spec: Specification, body: BodyLengths = MEAN_BODY, decoded: bool = False) -> GarmentAttributes:
+    """The attributes read back from a pattern's geometry (panels, labels, stitches, lengths against `body`).
+
+    decoded: the pattern came out of the auto-encoder's decoder (a generated one), so a left-right difference
+    is read against the decoder's error (`DECODED_ASYMMETRY_SHARE`), not against exact geometry."""
     g = _Geometry(spec)
-    fields = _top_fields(g, body)
+    fields = _top_fields(g, body, DECODED_ASYMMETRY_SHARE if decoded else ASYMMETRY_SHARE)
     fields.update(_waistband_fields(g, body))
     fields.update(_bottom_fields(g, body))
     if fields.get("bottom") is not None:

@@ -293,7 +293,7 @@ def _contradiction_count(requested, spec, lengths) -> int:
     if requested is None:
         return 0
     try:
-        found = pattern_attributes(spec, lengths)
+        found = pattern_attributes(spec, lengths, decoded=True)
     except Exception:  # noqa: BLE001 - the reading is rules over geometry; a pattern it cannot read is a miss, not a failed request
         return len(DEFINING_PROPERTIES)
     return len(contradictions(requested, found))
