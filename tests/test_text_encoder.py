@@ -65,3 +65,44 @@ def test_training_features_encode_each_distinct_caption_once_in_the_callers_orde
         alone, alone_mask = runtime.encode([prompt])
         n = int(alone_mask.sum())
         assert mask[row].sum() == n and np.abs(features[row, :n].astype(np.float32) - alone[0, :n]).max() < 2e-3
+
+
+def test_training_features_copy_what_another_cache_holds_and_encode_only_the_rest(runtime):
+    from model_export.diffusion.data import EncodedPrompts, encode_texts
+
+    held, held_mask = runtime.encode([PROMPTS[0], PROMPTS[1]])  # (2, L0, 384): another set's cache
+    held = np.concatenate([held, np.full((2, 3, TEXT_WIDTH), 7.0, np.float32)], axis=1)  # its padding holds anything
+    held_mask = np.concatenate([held_mask, np.zeros((2, 3), bool)], axis=1)
+    known = EncodedPrompts({PROMPTS[0]: 0, PROMPTS[1]: 1}, held.astype(np.float16), held_mask)
+    prompts = [PROMPTS[2], PROMPTS[1], PROMPTS[0], PROMPTS[2]]
+    features, mask = encode_texts(runtime, prompts, batch=2, known=known)
+    fresh, fresh_mask = encode_texts(runtime, prompts, batch=2)
+    np.testing.assert_array_equal(mask, fresh_mask)  # the same lengths: the reused rows are not padded longer
+    for row in range(len(prompts)):
+        n = int(mask[row].sum())
+        assert np.abs(features[row, :n].astype(np.float32) - fresh[row, :n].astype(np.float32)).max() < 2e-3
+    np.testing.assert_array_equal(features[2, : int(mask[2].sum())], held[0, : int(mask[2].sum())].astype(np.float16))
+
+
+def test_a_new_text_cache_finds_the_largest_cache_of_the_same_encoder_beside_it(tmp_path):
+    import json
+
+    from model_export.diffusion.data import encoded_prompts_beside
+
+    def built_set(name: str, captions: list[list[str]], caches: dict[str, int]):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "captions.jsonl").write_text("".join(json.dumps({"captions": c}) + "\n" for c in captions))
+        for cache, n in caches.items():
+            np.savez(folder / cache, text=np.full((n, len(captions[0]), 4, TEXT_WIDTH), n, np.float16),
+                     text_mask=np.ones((n, len(captions[0]), 4), bool))
+        return folder
+
+    new = built_set("dataset5", [["a", "b"], ["c", "d"]], {})
+    built_set("dataset4", [["a", "b"], ["x", "y"], ["z", "w"]], {"text_abc_2.npz": 2, "text_abc_3.npz": 3, "text_other_3.npz": 3})
+    built_set("dataset9", [["q", "r"]], {"text_abc_9.partial.npz": 1})  # half-written: not read
+    found = encoded_prompts_beside(new, "abc")
+    assert found is not None and found.features.shape == (6, 4, TEXT_WIDTH) and float(found.features[0, 0, 0]) == 3.0
+    assert found.row_of == {"a": 0, "b": 1, "x": 2, "y": 3, "z": 4, "w": 5}
+    assert encoded_prompts_beside(new, "nothing") is None
+    assert encoded_prompts_beside(tmp_path / "dataset4", "zzz") is None
