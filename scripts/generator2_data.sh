@@ -19,7 +19,7 @@ if [ ! -f runs/dataset4/index.json ]; then
   .venv/bin/sewingldm dataset build --src runs/combined_mean --out runs/dataset4 > runs/dataset4.log 2>&1
 fi
 if [ ! -d runs/engine_bodies ]; then
-  bash scripts/engine_data.sh
+  bash scripts/engine_data.sh --pairs-only
 fi
 if [ ! -f runs/dataset5/index.json ]; then
   rm -rf runs/combined_cond2 && mkdir -p runs/combined_cond2
