@@ -3,7 +3,7 @@
 # probability 0.25). Data: runs/dataset5 (scripts/generator2_data.sh): the shared samples, the 7,000 engine
 # designs on the mean body, and the engine's body-varied re-makes of the shared designs (each on two sampled
 # bodies; variants stay on their design's side of the split), so that the body condition has bodies to learn from.
-# 900 steps / 22 min (session 11; 1.2.0's step 2 trained 1,391): it follows step 1 in one session.
+# 1,400 steps / 45 min (1.2.0's step 2 trained 1,391).
 dataset_dir: runs/dataset5
 model_dir: service/models
 out_dir: runs/dit2_cond
@@ -14,8 +14,8 @@ batch_size: 128
 learning_rate: 0.0002
 min_learning_rate: 0.00001
 warmup_steps: 100
-max_steps: 900
-max_minutes: 22
+max_steps: 1400
+max_minutes: 45
 eval_interval: 100
 sketch_drop: 0.25
 threads: 2

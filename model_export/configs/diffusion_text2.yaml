@@ -6,8 +6,8 @@
 # Started for 6,000 steps / 170 min; shortened at step 1,935 (48.8 min) to 4,400 / 118 so that step 2 fits the
 # same session: both budgets were then at 41% of the cosine, so the learning rate stepped from 2.4e-4 to 1.9e-4.
 # That run (validation v-MSE 0.0662 at step 2,800) was lost with its machine; session 11 started it again from
-# scratch, shortened again to 3,200 steps / 72 min so that step 2 and the comparison fit the session
-# (scripts/train_generator2.sh runs it and what follows).
+# scratch with the same 4,400 / 118 budget from its first step, to be continued by the next session where this one
+# ends (scripts/train_generator2.sh runs it and what follows, each stage resuming).
 dataset_dir: runs/dataset4
 model_dir: service/models
 out_dir: runs/dit2_text
@@ -18,8 +18,8 @@ batch_size: 128
 learning_rate: 0.0003
 min_learning_rate: 0.00001
 warmup_steps: 200
-max_steps: 3200
-max_minutes: 72
+max_steps: 4400
+max_minutes: 118
 eval_interval: 100
 text_drop: 0.1
 threads: 2
