@@ -7,7 +7,7 @@ import yaml
 
 from conftest import make_skirt_document
 from model_export.ae.export import ENCODER_FLOAT_PREFIXES, FLOAT_HEAD_PREFIX, export_onnx, parity, quantize_decoder, quantize_encoder
-from model_export.ae.losses import autoencoder_losses
+from model_export.ae.losses import autoencoder_losses, closed_loop_vertex_errors
 from model_export.ae.model import AE_Tiny, PatternAutoEncoder, fsq
 from model_export.ae.train import TrainConfig, stitch_pair_rows, train
 from service.pattern import representation as rep
@@ -51,10 +51,44 @@ def test_an_open_loop_and_split_stitch_cost_something():
     assert losses["panel"] > 0 and losses["stitch"] > 0
 
 
-def _tiny_config(tmp_path, data_dir, steps):
+def test_the_vertex_loss_sees_the_vertices_where_the_loop_repair_puts_them():
+    """closed_loop_vertex_errors is the decoder's loop repair (`postprocess`) in torch: perturbed edge vectors, repaired,
+    put each vertex exactly where it says, against the truth's."""
+    from service.pattern.postprocess import repair_edge_features
+
+    truth = rep.encode_pattern(parse_specification(make_skirt_document())).edge_features  # (R, 29) cm
+    rng = np.random.default_rng(0)
+    real = truth[:, rep.EDGE_MASK] > 0
+    decoded = truth.copy()
+    decoded[real, 0:2] += rng.normal(0, 1.5, (int(real.sum()), 2))  # a decoder's cm-size errors, loops left open
+    repaired = repair_edge_features(decoded, untangle=False)
+    shape = (1, rep.NUM_SLOTS, -1, 2)
+    vertices = lambda f: np.cumsum(np.where(real[:, None], f[:, 0:2], 0.0).reshape(shape), axis=2)  # noqa: E731
+    expected = vertices(repaired) - vertices(truth)  # (1, 39, E, 2) cm
+    errors = torch.from_numpy((decoded[:, 0:2] - truth[:, 0:2]).reshape(shape))
+    lengths = torch.from_numpy(np.linalg.norm(decoded[:, 0:2], axis=1).reshape(shape[:-1]))  # the repair spreads by these
+    got = closed_loop_vertex_errors(errors, lengths, torch.from_numpy(real.reshape(shape[:-1]).astype(np.float64)))
+    np.testing.assert_allclose(got.numpy(), expected, atol=1e-9)
+    assert np.abs(expected).max() > 1.0  # the test is not trivially 0
+
+
+def test_the_vertex_loss_is_off_unless_weighted_and_zero_on_the_truth():
+    x, pairs, vector_std = _skirt_batch()
+    stats = compute_statistics([rep.encode_pattern(parse_specification(make_skirt_document())).edge_features])
+    vector_mean = torch.tensor(stats.mean[0:2], dtype=torch.float32)
+    pred = x.clone()
+    pred[0, 24 * 37 + 1, 0:2] += 0.2  # one edge of skirt_front off: every vertex after it moves
+    off = autoencoder_losses(pred, x, pairs, vector_std)
+    on = autoencoder_losses(pred, x, pairs, vector_std, (5.0, 1.0, 1.0, 1.0, 2.0), vector_mean)
+    assert "vertex" not in off and on["vertex"] > 0
+    assert torch.isclose(on["loss"], off["loss"] + 2.0 * on["vertex"])
+    assert autoencoder_losses(x, x, pairs, vector_std, (5.0, 1.0, 1.0, 1.0, 2.0), vector_mean)["vertex"] < 1e-12
+
+
+def _tiny_config(tmp_path, data_dir, steps, **overrides):
     config = {"data_dirs": [str(data_dir)], "out_dir": str(tmp_path / "run"), "model": "AE-Tiny", "batch_size": 4,
               "max_steps": steps, "eval_interval": 2, "warmup_steps": 1, "plot_path": str(tmp_path / "curves.png"),
-              "validation_fraction": 0.5}
+              "validation_fraction": 0.5, **overrides}
     path = tmp_path / "ae.yaml"
     path.write_text(yaml.safe_dump(config))
     return TrainConfig.from_file(path)
@@ -81,6 +115,14 @@ def test_training_runs_checkpoints_plots_and_resumes(tmp_path):
     resumed = train(_tiny_config(tmp_path, tmp_path / "data", 6))
     assert resumed["steps"] == 6
     assert torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["step"] == 6
+
+
+def test_training_with_the_vertex_loss_weighted_records_it(tmp_path):
+    _write_samples(tmp_path / "data", 8)
+    train(_tiny_config(tmp_path, tmp_path / "data", 2, loss_weights=[5.0, 1.0, 1.0, 1.0, 2.0]))
+    history = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["history"]
+    assert all(np.isfinite(row["vertex"]) for row in history if "vertex" in row)
+    assert any("vertex" in row for row in history if row.get("split") == "val")
 
 
 def test_unknown_config_keys_are_rejected(tmp_path):

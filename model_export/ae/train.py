@@ -98,7 +98,7 @@ def learning_rate(cfg: TrainConfig, step: int) -> float:
 
 
 @torch.no_grad()
-def evaluate_split(model, split: PreparedSplit, vector_std, cfg: TrainConfig) -> dict[str, float]:
+def evaluate_split(model, split: PreparedSplit, vector_std, cfg: TrainConfig, vector_mean=None) -> dict[str, float]:
     """Mean losses over a split, plus the mean edge-vector error in cm on real edges."""
     model.eval()
     totals: dict[str, float] = {}
@@ -106,7 +106,7 @@ def evaluate_split(model, split: PreparedSplit, vector_std, cfg: TrainConfig) ->
     for start in range(0, len(split.ids), cfg.batch_size):
         x = split.features[start : start + cfg.batch_size]
         pred, _ = model(x)
-        losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], vector_std, cfg.loss_weights)
+        losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], vector_std, cfg.loss_weights, vector_mean)
         for key, value in losses.items():
             totals[key] = totals.get(key, 0.0) + float(value) * len(x)
         real = x[..., rep.EDGE_MASK] > 0
@@ -171,6 +171,7 @@ def train(cfg: TrainConfig) -> dict:
     train_split = prepare_split(raw_train, train_ids, stats)
     val_split = prepare_split(raw_val, val_ids, stats)
     vector_std = torch.tensor(stats.std[0:2], dtype=torch.float32)
+    vector_mean = torch.tensor(stats.mean[0:2], dtype=torch.float32)
 
     if resume:
         model_cfg = AutoEncoderConfig(**resume["model_config"])
@@ -206,7 +207,7 @@ def train(cfg: TrainConfig) -> dict:
         for group in optimizer.param_groups:
             group["lr"] = learning_rate(cfg, step)
         pred, _ = model(x)
-        losses = autoencoder_losses(pred, x, pairs, vector_std, cfg.loss_weights)
+        losses = autoencoder_losses(pred, x, pairs, vector_std, cfg.loss_weights, vector_mean)
         optimizer.zero_grad(set_to_none=True)
         losses["loss"].backward()
         torch.nn.utils.clip_grad_norm_(trained, 1.0)
@@ -219,13 +220,13 @@ def train(cfg: TrainConfig) -> dict:
             count = cfg.eval_interval if step % cfg.eval_interval == 0 else step % cfg.eval_interval
             history.append({"split": "train", "step": step, **{k: v / count for k, v in running.items()}})
             running = {}
-            val = evaluate_split(model, val_split, vector_std, cfg)
+            val = evaluate_split(model, val_split, vector_std, cfg, vector_mean)
             history.append({"split": "val", "step": step, **val})
             progress.set_postfix(val_loss=f"{val['loss']:.4f}", edge_cm=f"{val['edge_vector_cm']:.3f}")
             save()
             plot_history(history, cfg.plot_path)
     progress.close()
-    val = evaluate_split(model, val_split, vector_std, cfg)
+    val = evaluate_split(model, val_split, vector_std, cfg, vector_mean)
     history.append({"split": "val", "step": step, **val})
     save()
     plot_history(history, cfg.plot_path)
