@@ -6,7 +6,9 @@ import torch
 import yaml
 
 from conftest import make_skirt_document
-from model_export.ae.export import ENCODER_FLOAT_PREFIXES, FLOAT_HEAD_PREFIX, export_onnx, parity, quantize_decoder, quantize_encoder
+from model_export.ae.export import (
+    ENCODER_FLOAT_PREFIXES, FLOAT_HEAD_PREFIX, export_onnx, parity, quantize_decoder, quantize_encoder,
+)
 from model_export.ae.losses import autoencoder_losses, closed_loop_vertex_errors
 from model_export.ae.model import AE_Tiny, PatternAutoEncoder, fsq
 from model_export.ae.train import TrainConfig, stitch_pair_rows, train
@@ -231,6 +233,29 @@ def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(
     decoder = {k: v for k, v in tuned["model"].items() if k.startswith("decoder.")}
     assert all(torch.equal(v, start.state_dict()[k]) for k, v in encoder.items())
     assert any(not torch.equal(v, start.state_dict()[k]) for k, v in decoder.items())
+
+    # Exported, it keeps the installed encoder files byte for byte (the generator's latent space is named by their
+    # sha256), even where an export of the same weights would write other bytes: the installed file is given
+    # other metadata first, as another torch's exporter would.
+    import onnx
+
+    from model_export.ae.export import DECODER_FILE, ENCODER_FILE, export_autoencoder
+    from service.inference.models import sha256_of
+
+    installed = onnx.load(str(models / ENCODER_FILE))
+    installed.producer_version = "another exporter"
+    onnx.save(installed, str(models / ENCODER_FILE))
+    encoder_sha, decoder_sha = sha256_of(models / ENCODER_FILE), sha256_of(models / DECODER_FILE)
+    entry = export_autoencoder(tmp_path / "fine" / "run" / "ckpt.pt", models, version="0.2.0")
+    assert sha256_of(models / ENCODER_FILE) == encoder_sha == entry["files"]["encoder_float"]["sha256"]
+    assert entry["files"]["decoder_float"]["sha256"] != decoder_sha  # the decoder is the fine-tune's
+    # A folder whose encoder is another network is refused, not silently paired with this decoder.
+    other = tmp_path / "other"
+    other.mkdir()
+    torch.manual_seed(1)
+    export_onnx(PatternAutoEncoder(AE_Tiny()).eval(), other)
+    with pytest.raises(ValueError, match="not the frozen encoder"):
+        export_autoencoder(tmp_path / "fine" / "run" / "ckpt.pt", other)
 
 
 def test_self_attention_loads_multihead_attention_weights_and_computes_the_same():

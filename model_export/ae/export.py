@@ -43,8 +43,8 @@ def load_checkpoint(path: str | Path) -> tuple[PatternAutoEncoder, dict]:
     return model.eval(), ckpt
 
 
-def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, Path]:
-    """Write encoder and decoder ONNX files (dynamic batch) and return their paths."""
+def export_onnx(model: PatternAutoEncoder, out_dir: str | Path, encoder: bool = True) -> tuple[Path, Path]:
+    """Write encoder (unless `encoder` is False) and decoder ONNX files (dynamic batch) and return their paths."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cfg = model.cfg
@@ -52,9 +52,10 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, P
     latent = torch.zeros(2, cfg.latent_tokens, cfg.latent_dim)
     encoder_path, decoder_path = out_dir / ENCODER_FILE, out_dir / DECODER_FILE
     with torch.no_grad():
-        torch.onnx.export(BoundedEncoder(model), (features,), str(encoder_path), input_names=["edge_features"],
-                          output_names=["bounded"], dynamic_axes={"edge_features": {0: "batch"}, "bounded": {0: "batch"}},
-                          opset_version=17, dynamo=False)
+        if encoder:
+            torch.onnx.export(BoundedEncoder(model), (features,), str(encoder_path), input_names=["edge_features"],
+                              output_names=["bounded"], dynamic_axes={"edge_features": {0: "batch"}, "bounded": {0: "batch"}},
+                              opset_version=17, dynamo=False)
         torch.onnx.export(model.decoder, (latent,), str(decoder_path), input_names=["latent"],
                           output_names=["edge_outputs"], dynamic_axes={"latent": {0: "batch"}, "edge_outputs": {0: "batch"}},
                           opset_version=17, dynamo=False)
@@ -64,13 +65,19 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path) -> tuple[Path, P
 def quantize_blocks(float_path: str | Path, out_path: str | Path, float_prefixes: tuple[str, ...]) -> Path:
     """A model with int8 weights (one scale per output channel) and dynamically quantized activations in its
     weight products, except those whose node names start with one of `float_prefixes`: about half the time of
-    the auto-encoder's transformer blocks on this CPU (docs/results.md)."""
+    the auto-encoder's transformer blocks on a CPU with VNNI (docs/results.md).
+
+    The weights use 7 of their 8 bits (`reduce_range`): on x86 CPUs without VNNI (AVX2 only), onnxruntime's
+    u8 x s8 products add pairs in 16 bits, which saturate with full-range weights. On such a machine (session 11)
+    the full-range files gave Panel L2 1.950 cm and Stitch Acc 97.50% on the validation split against 1.634 cm and
+    98.15% in float; the 7-bit ones 1.649 cm and 98.18%."""
     import onnx
     from onnxruntime.quantization import QuantType, quantize_dynamic
 
     graph = onnx.load(str(float_path)).graph
     kept = [node.name for node in graph.node if node.op_type in ("MatMul", "Gemm") and node.name.startswith(float_prefixes)]
-    quantize_dynamic(str(float_path), str(out_path), weight_type=QuantType.QInt8, per_channel=True, nodes_to_exclude=kept)
+    quantize_dynamic(str(float_path), str(out_path), weight_type=QuantType.QInt8, per_channel=True, reduce_range=True,
+                     nodes_to_exclude=kept)
     return Path(out_path)
 
 
@@ -115,7 +122,13 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
     """Export a checkpoint into `model_dir` (the float encoder and decoder and their int8 versions) and record
     it in the manifest; returns the manifest entry."""
     model, ckpt = load_checkpoint(ckpt_path)
-    export_onnx(model, model_dir)
+    # A decoder fine-tune keeps the installed encoder files, byte for byte: the generator's latent space is named
+    # by the float encoder's sha256, and an export of the same weights by another torch writes other bytes
+    # (session 11: 1.1.1's encoder exported again differed), which would make the installed generator refuse it.
+    keep_encoder = bool(ckpt["config"].get("freeze_encoder")) and (Path(model_dir) / ENCODER_FILE).exists()
+    if keep_encoder:
+        check_encoder_file(model, Path(model_dir) / ENCODER_FILE)
+    export_onnx(model, model_dir, encoder=not keep_encoder)
     stats = FeatureStatistics.from_json(ckpt["stats"])
     stats.save(Path(model_dir) / STATS_FILE)
     train_config = ckpt["config"]
@@ -141,6 +154,23 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
     }
     set_model_entry(AUTOENCODER, entry, model_dir)
     return entry
+
+
+def check_encoder_file(model: PatternAutoEncoder, encoder_path: str | Path, atol: float = 1e-4) -> None:
+    """Raise unless the ONNX encoder file computes the checkpoint's encoder (bounded latent within `atol` on a
+    fixed random batch): a frozen encoder kept from the installed files must be the one that was trained on."""
+    import onnxruntime as ort
+
+    x = np.random.default_rng(0).standard_normal((1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)).astype(np.float32)
+    with torch.no_grad():
+        expected = torch.tanh(model.encoder(torch.from_numpy(x))).numpy()
+    try:
+        got = ort.InferenceSession(str(encoder_path), providers=["CPUExecutionProvider"]).run(None, {"edge_features": x})[0]
+    except Exception as error:  # noqa: BLE001 - onnxruntime's errors (another network's shapes) say the same as a mismatch
+        got = np.array(str(error))
+    if got.shape != expected.shape or np.abs(got - expected).max() > atol:
+        raise ValueError(f"{encoder_path} is not the frozen encoder of this checkpoint: export into a folder that holds "
+                         "the auto-encoder it was fine-tuned from")
 
 
 def parity(model: PatternAutoEncoder, encoder_path: str | Path, decoder_path: str | Path, features: np.ndarray) -> dict:

@@ -6,8 +6,10 @@
 # Started for 6,000 steps / 170 min; shortened at step 1,935 (48.8 min) to 4,400 / 118 so that step 2 fits the
 # same session: both budgets were then at 41% of the cosine, so the learning rate stepped from 2.4e-4 to 1.9e-4.
 # That run (validation v-MSE 0.0662 at step 2,800) was lost with its machine; session 11 started it again from
-# scratch with the same 4,400 / 118 budget from its first step, to be continued by the next session where this one
-# ends (scripts/train_generator2.sh runs it and what follows, each stage resuming).
+# scratch with the same 4,400 steps, to be continued by the next session where this one ends
+# (scripts/train_generator2.sh runs it and what follows, each stage resuming). Session 11's machine took 4.1 s a
+# step (AVX2, no AVX-512: three times session 10's), so at step 154 the time budget went from 118 to 400 minutes:
+# the cosine now follows the steps on any machine (the learning rate rose from 2.87e-4 to 2.99e-4).
 dataset_dir: runs/dataset4
 model_dir: service/models
 out_dir: runs/dit2_text
@@ -19,7 +21,7 @@ learning_rate: 0.0003
 min_learning_rate: 0.00001
 warmup_steps: 200
 max_steps: 4400
-max_minutes: 118
+max_minutes: 400
 eval_interval: 100
 text_drop: 0.1
 threads: 2
