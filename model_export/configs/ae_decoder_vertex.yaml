@@ -1,4 +1,5 @@
-# A decoder fine-tune of the shipped auto-encoder (1.1.1) with the vertex loss (session 11, issue 3; not yet run):
+# A decoder fine-tune of the shipped auto-encoder (1.1.1) with the vertex loss (session 11, issue 3; run, not shipped:
+# Panel L2 1.649 -> 1.407 cm int8, but Stitch Acc 98.18 -> 97.83%, below its target; docs/results.md):
 # as ae_decoder_stitch.yaml (stitch term weighted three times), plus lambda_5 L_vertex, the panels' vertices after
 # the loop repair against the truth's, which is what Panel L2 measures (`model_export/ae/losses.py`). The encoder
 # stays frozen, so the codes and the generator's latent space stay exactly those of 1.0.0-1.1.1: a better decoder
