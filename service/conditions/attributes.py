@@ -306,10 +306,10 @@ MIDLINE_CM = 0.5  # a round neckline's arc is centred on the body's midline (wor
 SQUARE_NECK_DEG = 0.5  # a square neckline drops vertically from the shoulder; a trapezoid's slants
 ASYMMETRY_SHARE = 0.015  # halves of a top whose panel areas or perimeters differ by more are asymmetric
 # The same for a decoded pattern (the generator's, read by the garment check and the evaluation): its halves
-# differ by a median 11% on symmetric designs (the auto-encoder's error, 1.1.1), so 1.5% called 88% of them
-# asymmetric. 0.3 was chosen on the reconstructions of 335 training tops (session 11): read right 15.5% -> 93.4%
-# (exact patterns at 0.3 would be 96.7%: a third of the asymmetric designs differ only in a neckline, by 8-30%);
-# on the validation split's reconstructions 12.0% -> 91.1%.
+# differ by a median 8% on symmetric designs (p90 22%: the auto-encoder's error, 1.1.2), so 1.5% called 87% of
+# them asymmetric. 0.3 was chosen on the reconstructions of 335 training tops (session 11; 0.2-0.3 score alike):
+# read right 17.3% -> 95.2% (exact patterns at 0.3 would be 96.7%: a third of the asymmetric designs differ only in
+# a neckline, by 8-30%); on the validation split's reconstructions 13.0% -> 93.2%.
 DECODED_ASYMMETRY_SHARE = 0.3
 HIGH_LOW_SHARE = 0.96  # a skirt whose front is shorter than this share of its back is high-low (pencil backs: 1-3% longer)
 SLIT_CONTINUES_DEG = 25.0  # an open stretch of a side seam continues the seam's direction (a hem meets it at ~90)
