@@ -1,6 +1,7 @@
 """The Ray Serve deployment (service/ray_serve.py) serves the same API; skipped where Ray is not installed."""
 
 import json
+import os
 import socket
 import time
 
@@ -27,6 +28,10 @@ def base_url():
     from service.ray_serve import build
 
     port = free_port()
+    # Serve's proxy must answer a readiness check within 5 s, three times running, or Serve kills it: on two cores
+    # that another job holds, it does not (session 11, while a training run held both). The local cluster's
+    # processes inherit this environment.
+    os.environ.setdefault("RAY_SERVE_PROXY_READY_CHECK_TIMEOUT_S", "30")
     ray.init(num_cpus=2, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False,
              runtime_env={"env_vars": {"PYTHONWARNINGS": "ignore"}})
     try:
