@@ -10,9 +10,5 @@ if [ ! -d runs/engine_bodies ]; then
   .venv/bin/sewingldm engine sample --designs "$SRC" --bodies 2 --seed 7 --out runs/engine_bodies > runs/engine_bodies.log 2>&1
 fi
 if [ "${1:-}" != "--pairs-only" ] && [ ! -f runs/dataset3/index.json ]; then
-  # One folder of both (links, not copies): the dataset build reads a single GarmentCodeData-layout folder.
-  rm -rf runs/combined && mkdir -p runs/combined
-  cp -rs "$(realpath "$SRC")"/* runs/combined/
-  cp -rs "$(realpath runs/engine_bodies)"/* runs/combined/
-  .venv/bin/sewingldm dataset build --src runs/combined --out runs/dataset3 > runs/dataset3.log 2>&1
+  bash scripts/build_combined.sh runs/combined runs/dataset3 "$SRC" runs/engine_bodies
 fi

@@ -12,19 +12,11 @@ if [ ! -d runs/engine_mean ]; then
   .venv/bin/sewingldm engine sample --n 7000 --seed 11 --mean-body --out runs/engine_mean > runs/engine_mean.log 2>&1
 fi
 if [ ! -f runs/dataset4/index.json ]; then
-  # One folder of both (links, not copies): the dataset build reads a single GarmentCodeData-layout folder.
-  rm -rf runs/combined_mean && mkdir -p runs/combined_mean
-  cp -rs "$(realpath "$SRC")"/* runs/combined_mean/
-  cp -rs "$(realpath runs/engine_mean)"/* runs/combined_mean/
-  .venv/bin/sewingldm dataset build --src runs/combined_mean --out runs/dataset4 > runs/dataset4.log 2>&1
+  bash scripts/build_combined.sh runs/combined_mean runs/dataset4 "$SRC" runs/engine_mean
 fi
 if [ ! -d runs/engine_bodies ]; then
   bash scripts/engine_data.sh --pairs-only
 fi
 if [ ! -f runs/dataset5/index.json ]; then
-  rm -rf runs/combined_cond2 && mkdir -p runs/combined_cond2
-  cp -rs "$(realpath "$SRC")"/* runs/combined_cond2/
-  cp -rs "$(realpath runs/engine_mean)"/* runs/combined_cond2/
-  cp -rs "$(realpath runs/engine_bodies)"/* runs/combined_cond2/
-  .venv/bin/sewingldm dataset build --src runs/combined_cond2 --out runs/dataset5 > runs/dataset5.log 2>&1
+  bash scripts/build_combined.sh runs/combined_cond2 runs/dataset5 "$SRC" runs/engine_mean runs/engine_bodies
 fi

@@ -164,13 +164,14 @@ def check_encoder_file(model: PatternAutoEncoder, encoder_path: str | Path, atol
     x = np.random.default_rng(0).standard_normal((1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)).astype(np.float32)
     with torch.no_grad():
         expected = torch.tanh(model.encoder(torch.from_numpy(x))).numpy()
+    mismatch = (f"{encoder_path} is not the frozen encoder of this checkpoint: export into a folder that holds "
+                "the auto-encoder it was fine-tuned from")
     try:
         got = ort.InferenceSession(str(encoder_path), providers=["CPUExecutionProvider"]).run(None, {"edge_features": x})[0]
-    except Exception as error:  # noqa: BLE001 - onnxruntime's errors (another network's shapes) say the same as a mismatch
-        got = np.array(str(error))
+    except Exception as error:  # noqa: BLE001 - onnxruntime refusing the input (another network's shapes) is a mismatch too
+        raise ValueError(f"{mismatch} ({error})") from error
     if got.shape != expected.shape or np.abs(got - expected).max() > atol:
-        raise ValueError(f"{encoder_path} is not the frozen encoder of this checkpoint: export into a folder that holds "
-                         "the auto-encoder it was fine-tuned from")
+        raise ValueError(mismatch)
 
 
 def parity(model: PatternAutoEncoder, encoder_path: str | Path, decoder_path: str | Path, features: np.ndarray) -> dict:

@@ -98,14 +98,17 @@ def evaluate_generation(
                     differing_pairs += sets[a] != sets[b]
                     latent_distances.append(float(np.abs(latents[a] - latents[b]).mean()))
     metrics = scores.summary()
-    per_attribute = {name: float(np.mean(values)) for name, values in agreement.items()}
     metrics["attribute_accuracy"] = _mean_agreement(agreement)
     metrics["attribute_accuracy_design"] = _mean_agreement(agreement_design)
     metrics["diversity_panel_sets"] = differing_pairs / pairs if pairs else 0.0
     metrics["diversity_latent_l1"] = float(np.mean(latent_distances)) if latent_distances else 0.0
-    return {"metrics": metrics, "attributes": per_attribute,
-            "attributes_design": {name: float(np.mean(values)) for name, values in agreement_design.items()},
+    return {"metrics": metrics, "attributes": _per_attribute(agreement), "attributes_design": _per_attribute(agreement_design),
             "failures": scores.failure_ids + failed}
+
+
+def _per_attribute(agreement: dict[str, list[bool]]) -> dict[str, float]:
+    """The share of patterns that agree, per attribute."""
+    return {name: float(np.mean(values)) for name, values in agreement.items()}
 
 
 def _mean_agreement(agreement: dict[str, list[bool]]) -> float:
