@@ -1,12 +1,13 @@
 #!/bin/bash
 # The sketch reader's data and training (resumable: rerun to continue), logging to runs/*.log:
-# the shared samples with the engine's body-varied pairs (runs/combined, scripts/engine_data.sh), plus every design
+# the shared samples with the engine's body-varied pairs (links in runs/combined; scripts/engine_data.sh), plus every design
 # with an upper garment re-made on one more sampled body (hoods and tops are few), each drawn 4 times as worn
 # and once laid flat; then `sewingldm train reader` with two seeds, exported as one ensemble to service/models/.
 set -e
 cd "$(dirname "$0")/.."  # the repository root
 SRC="${GARMENTCODEDATA:-../shared/data/garmentcodedata}"
-bash scripts/engine_data.sh
+bash scripts/engine_data.sh --pairs-only
+[ -d runs/combined ] || bash scripts/link_samples.sh runs/combined "$SRC" runs/engine_bodies
 if [ ! -d runs/engine_tops ]; then
   rm -rf runs/top_designs && mkdir -p runs/top_designs
   .venv/bin/python - "$SRC" runs/top_designs <<'PY'

@@ -128,3 +128,40 @@ def test_sleeves_follow_the_arm_pose():
                 checked += 1
     if checked == 0:
         pytest.skip("no sleeved garment among the first 200 samples")
+
+
+def hood_halves(depth: float = 24.0, height: float = 50.0) -> dict:
+    """Two hood halves as GarmentCode places them: flat rectangles turned to face sideways beside the head, their
+    front edges (the face opening) forward, their back edges (the centre back seam) behind, stitched at the back."""
+    def panel(sign: float) -> dict:
+        return {"translation": [sign * 10.8, 150.5, -10.8], "rotation": [0.0, sign * 90.0, 0.0],
+                "vertices": [[0.0, 0.0], [depth, 0.0], [depth, height], [0.0, height]],
+                "edges": [{"endpoints": [k, (k + 1) % 4]} for k in range(4)]}
+
+    return {"pattern": {
+        "panels": {"left_hood": panel(1.0), "right_hood": panel(-1.0)},
+        "stitches": [[{"panel": "left_hood", "edge": 3}, {"panel": "right_hood", "edge": 3}]],
+        "panel_order": ["left_hood", "right_hood"],
+    }, "properties": {"units_in_meter": 100, "curvature_coords": "relative", "normalize_panel_translation": False,
+                      "normalized_edge_loops": True}}
+
+
+def test_a_hood_is_worn_up_as_a_dome_round_the_head_that_frames_the_face():
+    proxy = BodyProxy()
+    body = proxy.measurements
+    draped = {p.name: p for p in drape_pattern(parse_specification(hood_halves()), proxy=proxy)}
+    assert set(draped) == {"left_hood", "right_hood"}
+    for name, sign in (("left_hood", 1.0), ("right_hood", -1.0)):
+        hood = draped[name]
+        x, y = hood.outline[:, 0] * sign, hood.outline[:, 1]
+        assert np.all(x >= -1e-6), name  # each half stays on its own side of the head
+        assert y.min() == pytest.approx(proxy.heights["neck"] - 2.0) and y.max() == pytest.approx(body["height"] + 3.0)
+        front, back = hood.surface  # split at the silhouette: the drawing's outlines
+        width = 2.0 * float(np.abs(front[:, 0]).max())
+        assert 20.0 < width < 32.0, width  # about as wide as a head with room in it, not a narrow peak
+        assert float(np.abs(back[:, 0]).min()) < 1e-6  # the back part reaches the centre back seam
+        # The face opening: the front part's inner edge is widest half-way up and closes at the neckline.
+        inner = front[: len(front) // 2]
+        assert abs(inner[0, 0]) < 1e-6 and 0.4 * width / 2 < np.abs(inner[:, 0]).max() < 0.9 * width / 2
+    # Front view: the front parts lie in front of the back parts, so they are drawn over them.
+    assert draped["left_hood"].surface[0][:, 2].mean() > draped["left_hood"].surface[1][:, 2].mean()

@@ -45,6 +45,8 @@ HANG_SHARE = 0.55  # of a hanging panel's extra radius that shows in the silhoue
 FOLDS_PER_TURN = {"torso": 16, "leg": 8, "arm": 7, "head": 0}
 TUBE_EASE = {"head": 1.35}  # a hood stands off the head (room for the hair and the face opening)
 HOOD_BELOW_NECK_CM, HOOD_ABOVE_CROWN_CM = 2.0, 3.0  # a hood worn up reaches from the neckline to over the crown
+HOOD_EASE = 1.5  # a hood worn up stands off the head more than a collar: about 25 cm wide on the mean body
+HOOD_FACE_DEG = 40.0  # the face opening at its widest: the hood's front edge this far round the head from the front
 MAX_FOLD_DEPTH = 0.18  # fold amplitude, as a share of the radius
 PANTS_BLEND_CM = 6.0  # pants turn from the torso tube to the leg tube over this height around the crotch
 
@@ -179,11 +181,17 @@ class BodyProxy:
 
 @dataclass(frozen=True)
 class DrapedPanel:
-    """One panel as worn: its outline (M, 3) in the order of its flat outline, and fold lines (each (K, 3))."""
+    """One panel as worn: its outline (M, 3) in the order of its flat outline, and fold lines (each (K, 3)).
+
+    `surface`: for a panel that wraps past the side of its tube (a hood half runs from the face opening round to
+    the centre back), closed outlines (K, 3) of its surface cut at the silhouette, its part toward the front and
+    its part toward the back; a drawing fills and strokes these instead of the outline, whose projection would
+    miss the silhouette. Empty for other panels."""
 
     name: str
     outline: np.ndarray
     folds: list[np.ndarray]
+    surface: tuple[np.ndarray, ...] = ()
 
 
 def _fan(panel: Panel, points: np.ndarray) -> tuple[np.ndarray, float, list[int]] | None:
@@ -359,10 +367,14 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
             fans[name] = fan[2]
     _hang_from_partners(spec, worlds, edge_points, fans)
     placed: list[tuple[_Placed, _Placed | None, np.ndarray]] = []  # (on its tube, on its leg for pants, world y)
+    hoods = []
     for name, world in worlds.items():
         tube = proxy.tube_for(name, world)
-        if tube is proxy.head:  # a hood is drawn worn up, around the head; a standing collar ends over the crown
-            world = _onto_head(world, proxy, hood="hood" in name)
+        if tube is proxy.head and "hood" in name:  # worn up, as a shell round the head (not wrapped as a tube)
+            hoods.append(_hood_worn_up(name, world, proxy))
+            continue
+        if tube is proxy.head:  # a standing collar ends over the crown
+            world = _collar_under_crown(world, proxy)
         normal = normals[name]
         leg = None
         on_tube = _placed(name, tube, world, normal)
@@ -387,7 +399,7 @@ def drape_pattern(spec: Specification, body: Mapping[str, float] | None = None, 
         folded = leg if leg is not None else p  # a trouser leg's folds are those of its leg part
         lines = _fold_lines(folded, profiles[folded.layer]) if folds else []
         out.append(DrapedPanel(p.name, draped, lines))
-    return out
+    return out + hoods
 
 
 def _waist_at_centre_seam(p: _Placed) -> _Placed:
@@ -444,17 +456,49 @@ def _hang_from_partners(spec: Specification, worlds: dict, edge_points: dict, fa
         edge_points[name] = [line + shift for line in edge_points[name]]
 
 
-def _onto_head(world: np.ndarray, proxy: BodyProxy, hood: bool) -> np.ndarray:
-    """A head panel's points (M, 3) scaled vertically: a hood from just below the neck line to just over the
-    crown; any other panel (a tall collar) only where it rises over the crown, down to that height.
-
-    GarmentCode's hood panel runs from the neckline over the crown and down the back (about 55 cm) and is laid
-    out flat above the shoulders; worn up, that length wraps the head, so its front view spans the head's height."""
+def _collar_under_crown(world: np.ndarray, proxy: BodyProxy) -> np.ndarray:
+    """A standing collar's points (M, 3) on the head tube, scaled vertically where it rises over the crown, down to
+    just over it (GarmentCode lays tall collars out flat above the shoulders)."""
     top_to = proxy.measurements["height"] + HOOD_ABOVE_CROWN_CM
     bottom, top = float(world[:, 1].min()), float(world[:, 1].max())
-    if not hood and top <= top_to:
+    if top <= top_to:
         return world
-    bottom_to = proxy.heights["neck"] - HOOD_BELOW_NECK_CM if hood else bottom
     out = world.copy()
-    out[:, 1] = bottom_to + (world[:, 1] - bottom) * (top_to - bottom_to) / max(top - bottom, 1e-6)
+    out[:, 1] = bottom + (world[:, 1] - bottom) * (top_to - bottom) / max(top - bottom, 1e-6)
     return out
+
+
+def _hood_worn_up(name: str, world: np.ndarray, proxy: BodyProxy, grid: int = 16) -> DrapedPanel:
+    """A hood half (placed outline (M, 3)) worn up: a shell round the head from just below the neckline to just
+    over the crown, at the head's radius with the hood's ease (`HOOD_EASE`).
+
+    GarmentCode places each half beside the head, its front edge (the face opening) forward and its back edge (the
+    centre back seam) behind. Worn, a point's height share t along the panel becomes its height on the shell and
+    its share w from the front edge to the back edge an angle round the head, from the face opening's edge to the
+    centre back (pi). The face opening is widest half-way up (`HOOD_FACE_DEG`) and closes at the neckline, where
+    the two front edges meet, and over the crown. Wrapped as a tube instead, the fabric's own width would set the
+    radius and the half would narrow to a peak over the head: people draw a hood as a rounded dome framing the
+    face, about as wide as the head."""
+    head = proxy.head
+    bottom = proxy.heights["neck"] - HOOD_BELOW_NECK_CM
+    top = proxy.measurements["height"] + HOOD_ABOVE_CROWN_CM
+    sign = 1.0 if world[:, 0].mean() >= 0 else -1.0
+
+    def face_angle(t: np.ndarray) -> np.ndarray:
+        return np.deg2rad(HOOD_FACE_DEG) * np.sqrt(np.sin(np.pi * np.clip(t, 0.0, 1.0)))
+
+    def on_shell(t: np.ndarray, angle: np.ndarray) -> np.ndarray:  # (K,), (K,) -> (K, 3)
+        s = head.origin[1] - (bottom + t * (top - bottom))  # the head's axis points down
+        radius = head.radius(s) * HOOD_EASE + EASE_CM
+        return head.point(s, sign * angle, radius, head.ratio(s))
+
+    y, z = world[:, 1], world[:, 2]
+    t = (y - y.min()) / max(float(np.ptp(y)), 1e-6)  # (M,) 0 at the neckline, 1 over the crown
+    w = (z.max() - z) / max(float(np.ptp(z)), 1e-6)  # (M,) 0 at the face opening, 1 at the centre back
+    face = face_angle(t)
+    outline = on_shell(t, face + w * (np.pi - face))  # (M, 3)
+    heights = np.linspace(0.0, 1.0, grid)  # (K,)
+    side = on_shell(heights, np.full(grid, np.pi / 2))  # (K, 3) the silhouette seen from the front or the back
+    front_part = np.concatenate([on_shell(heights, face_angle(heights)), side[::-1]])  # (2K, 3)
+    back_part = np.concatenate([side, on_shell(heights, np.full(grid, np.pi))[::-1]])  # (2K, 3)
+    return DrapedPanel(name, outline, [], (front_part, back_part))

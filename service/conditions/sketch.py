@@ -77,7 +77,10 @@ def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str
 def draped_views(spec: Specification, body: Mapping[str, float] | None = None, proxy: BodyProxy | None = None,
                  folds: bool = True) -> dict[str, list[ProjectedPanel]]:
     """For each view, every panel as worn on the body (`drape.drape_pattern`), far panels first."""
-    return _views([(p.outline, p.folds) for p in drape_pattern(spec, body, proxy, folds=folds)])
+    placed = []
+    for p in drape_pattern(spec, body, proxy, folds=folds):
+        placed += [(p.outline, p.folds)] if not p.surface else [(part, []) for part in p.surface]
+    return _views(placed)
 
 
 def sketch_views(spec: Specification, view: str, body: Mapping[str, float] | None = None, flat: bool = False) -> list[ProjectedPanel]:
