@@ -135,3 +135,18 @@ def test_a_symmetric_flat_is_its_own_mirror_image_and_keeps_the_silhouette_witho
     # Without seams it is the outline of the garment alone: less ink than the line drawing of every panel.
     line = (255.0 - np.asarray(draw_outlines(views, StrokeStyle(width_px=3)), dtype=np.float32)) > 128
     assert 0.3 * line.sum() < ink.sum() < line.sum()
+
+
+def test_sleeves_are_drawn_over_the_bodice_in_both_views():
+    from service.conditions.sketch import _views
+
+    def square(z: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:  # (4, 3) a panel's outline at depth z
+        return np.array([[x - 1.0, y, z], [x + 1.0, y, z], [x + 1.0, y + 2.0, z], [x - 1.0, y + 2.0, z]])
+
+    front_bodice, back_bodice, sleeve = square(8.0, y=10.0), square(-8.0, y=20.0), square(0.0, x=5.0)
+    views = _views([(front_bodice, []), (sleeve, []), (back_bodice, [])], on_top=[False, True, False])
+    bottoms = {name: [float(p.outline[:, 1].min()) for p in drawn] for name, drawn in views.items()}
+    assert bottoms == {"front": [20.0, 10.0, 0.0], "back": [10.0, 20.0, 0.0]}  # far bodice, near bodice, sleeve
+    # Without marks, the painter's order is by depth alone: the sleeve lies between the two bodice panels.
+    plain = _views([(front_bodice, []), (sleeve, []), (back_bodice, [])])
+    assert [float(p.outline[:, 1].min()) for p in plain["front"]] == [20.0, 0.0, 10.0]

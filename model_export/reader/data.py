@@ -2,7 +2,8 @@
 
 Every sample of a GarmentCodeData-layout folder is draped on its own body, its arms posed at a random angle
 of 30-60 degrees below the horizontal (people draw sleeves anywhere from held out to hanging;
-wider, 20-75 degrees, read our flats worse: docs/results.md), and drawn from the front K times in random styles, half
+wider, 20-75 degrees, read our flats worse: docs/results.md), long sleeves in a third of their samples at
+60-78 degrees (hanging along the body, drawn over it), and drawn from the front K times in random styles, half
 of them forced to the fashion-flat look (`sketch.StrokeStyle.look == "flat"`), the closest to what people draw.
 One more drawing shows the panels as GarmentCode lays them out flat around the body (`projected_views`): there
 trouser legs hang straight side by side and sleeves stand out from the shoulders, as in fashion flats.
@@ -36,13 +37,18 @@ from service.pattern.spec import SpecificationError
 READER_SET = "reader_set.npz"
 FLAT_SHARE = 0.5  # of the drawings forced to the fashion-flat look
 ARM_POSE_DEG = (30.0, 60.0)  # the arms' angle below the horizontal in a drawing (a body's arm_pose_angle range)
+# Long and three-quarter sleeves are also drawn hanging (a hoodie's arms lie along the body in most flats), in a
+# share of their samples only: drawn so always, wider poses read short sleeves and tank tops worse (docs/results.md).
+HANGING_POSE_DEG, HANGING_SHARE = (60.0, 78.0), 0.35
+HANGING_SLEEVES = ("three quarter", "long")
 STYLE_TRIES = 5  # a style can be too faint to leave any ink (thin, light, blurred); another is drawn
 
 
 def reader_drawings(sample, seed: int, variants: int) -> np.ndarray:
     """K front drawings of one sample as worn and one of its panels laid flat, (K + 1, 128, 128) uint8 (ink 255)."""
     rng = sample_rng(sample.sample_id, seed, "reader")
-    proxy = BodyProxy(sample_body(sample), arm_pose_deg=float(rng.uniform(*ARM_POSE_DEG)))
+    hanging = design_attributes(sample_design(sample)).sleeve_length in HANGING_SLEEVES and rng.random() < HANGING_SHARE
+    proxy = BodyProxy(sample_body(sample), arm_pose_deg=float(rng.uniform(*(HANGING_POSE_DEG if hanging else ARM_POSE_DEG))))
     spec = sample.load_pattern()
     views = [draped_views(spec, proxy=proxy)["front"]] * variants + [projected_views(spec)["front"]]
     out = np.zeros((len(views), SKETCH_SIZE, SKETCH_SIZE), dtype=np.uint8)

@@ -56,6 +56,11 @@ TORSO_SHAPE = {"neck": (0.8, -1.9), "shoulder": (0.42, -2.8), "bust": (0.75, 0.3
                "knee": (0.4, -2.0), "ankle": (0.38, -4.5)}
 
 
+def is_sleeve(name: str) -> bool:
+    """A panel of a sleeve or its cuff, by GarmentCode's panel names."""
+    return "sleeve" in name or name.startswith("sl_")
+
+
 @dataclass(frozen=True)
 class Tube:
     """A body part as a tube: an axis from `origin` along `axis` (unit, pointing away from the support), a
@@ -170,7 +175,7 @@ class BodyProxy:
         """The tube a placed panel (world outline (M, 3)) hangs on: by its name where that says, else by where it is."""
         centre = world.mean(axis=0)
         sign = 1.0 if centre[0] >= 0 else -1.0
-        if "sleeve" in name or name.startswith("sl_"):
+        if is_sleeve(name):
             return self.arms[sign]
         if "hood" in name or ("collar" in name and centre[1] > self.heights["neck"] - 2.0):
             return self.head
@@ -269,7 +274,7 @@ def _layer(name: str) -> str:
 
     Cuffs share the layer of their sleeve or trouser leg (they lie below it, so no width is counted twice):
     one layer has one drop profile, so a cuff stays on the hem it is sewn to."""
-    if "sleeve" in name or name.startswith("sl_"):
+    if is_sleeve(name):
         return "sleeve"
     for key in ("wb_", "hood", "collar", "torso", "pant"):
         if key in name:

@@ -25,7 +25,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFilter
 
 from ..pattern.geometry import outline
-from .drape import BodyProxy, drape_pattern
+from .drape import BodyProxy, drape_pattern, is_sleeve
 from ..pattern.placement import euler_to_matrix, panel_to_world
 from ..pattern.render import BODY_FRAME_CM
 from ..pattern.spec import Specification
@@ -55,14 +55,20 @@ class ProjectedPanel:
     lines: tuple[np.ndarray, ...] = ()
 
 
-def _views(placed: list[tuple[np.ndarray, list[np.ndarray]]]) -> dict[str, list[ProjectedPanel]]:
+def _views(placed: list[tuple[np.ndarray, list[np.ndarray]]], on_top: list[bool] | None = None) -> dict[str, list[ProjectedPanel]]:
     """World outlines (M, 3) with their lines -> both views, far panels first; the back view is seen from
-    behind: x mirrored and the painter's order reversed."""
-    order = sorted(placed, key=lambda item: float(item[0][:, 2].mean()))  # far from a front viewer first
+    behind: x mirrored and the painter's order reversed. Panels marked `on_top` (sleeves as worn) are drawn after
+    all others in both views: an arm at the side hides the torso behind it from the front and from the back, though
+    its panels' mean depth lies between the bodice's front and back."""
+    on_top = on_top or [False] * len(placed)
+    order = sorted(zip(placed, on_top), key=lambda item: float(item[0][0][:, 2].mean()))  # far from a front viewer first
     mirror = np.array([-1.0, 1.0])
-    front = [ProjectedPanel(world[:, :2].copy(), tuple(line[:, :2] for line in lines)) for world, lines in order]
-    back = [ProjectedPanel(world[:, :2] * mirror, tuple(line[:, :2] * mirror for line in lines)) for world, lines in reversed(order)]
-    return {"front": front, "back": back}
+
+    def view(items, scale) -> list[ProjectedPanel]:
+        items = [item for item, top in items if not top] + [item for item, top in items if top]
+        return [ProjectedPanel(world[:, :2] * scale, tuple(line[:, :2] * scale for line in lines)) for world, lines in items]
+
+    return {"front": view(order, np.array([1.0, 1.0])), "back": view(order[::-1], mirror)}
 
 
 def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str, list[ProjectedPanel]]:
@@ -77,10 +83,12 @@ def projected_views(spec: Specification, samples_per_edge: int = 12) -> dict[str
 def draped_views(spec: Specification, body: Mapping[str, float] | None = None, proxy: BodyProxy | None = None,
                  folds: bool = True) -> dict[str, list[ProjectedPanel]]:
     """For each view, every panel as worn on the body (`drape.drape_pattern`), far panels first."""
-    placed = []
+    placed, on_top = [], []
     for p in drape_pattern(spec, body, proxy, folds=folds):
-        placed += [(p.outline, p.folds)] if not p.surface else [(part, []) for part in p.surface]
-    return _views(placed)
+        parts = [(p.outline, p.folds)] if not p.surface else [(part, []) for part in p.surface]
+        placed += parts
+        on_top += [is_sleeve(p.name)] * len(parts)
+    return _views(placed, on_top)
 
 
 def sketch_views(spec: Specification, view: str, body: Mapping[str, float] | None = None, flat: bool = False) -> list[ProjectedPanel]:
