@@ -9,7 +9,9 @@
 # scratch with the same 4,400 steps, to be continued by the next session where this one ends
 # (scripts/train_generator2.sh runs it and what follows, each stage resuming). Session 11's machine took 4.1 s a
 # step (AVX2, no AVX-512: three times session 10's), so at step 154 the time budget went from 118 to 400 minutes:
-# the cosine now follows the steps on any machine (the learning rate rose from 2.87e-4 to 2.99e-4).
+# the cosine now follows the steps on any machine (the learning rate rose from 2.87e-4 to 2.99e-4). Session 12, at
+# step 656 (the run's clock at 48 min), gave it 600 minutes so that pauses for other jobs on the two cores never
+# let the clock overtake the steps (the step term was ahead: no change in the learning rate).
 dataset_dir: runs/dataset4
 model_dir: service/models
 out_dir: runs/dit2_text
@@ -21,7 +23,7 @@ learning_rate: 0.0003
 min_learning_rate: 0.00001
 warmup_steps: 200
 max_steps: 4400
-max_minutes: 400
+max_minutes: 600
 eval_interval: 100
 text_drop: 0.1
 threads: 2
