@@ -93,7 +93,8 @@ def cmd_export(args) -> int:
     if args.model == "reader":
         from model_export.reader.export import export_reader
 
-        entry = export_reader((args.ckpt or "runs/reader/ckpt.pt").split(","), args.model_dir, args.version)
+        entry = export_reader((args.ckpt or "runs/reader/ckpt.pt").split(","), args.model_dir, args.version,
+                              keep_installed=args.keep_installed)
         validation = ", ".join(f"{m['validation'].get('coarse_all_four', float('nan')):.3f}" for m in entry["training"])
         print(f"exported {entry['name']} {entry['version']} ({entry['members']} member(s), {entry['parameters']:,} parameters): "
               f"parity torch vs onnx {entry['parity_max_abs']:.2e}; validation all four of each member {validation}")
@@ -190,6 +191,8 @@ def register(commands) -> None:
     p.add_argument("--version", default="1.0.0")
     p.add_argument("--requantize", action="store_true",
                    help="ae: quantize the installed float encoder and decoder to int8 again, without a checkpoint")
+    p.add_argument("--keep-installed", action="store_true",
+                   help="reader: the installed reader's members (an ensemble) join the new ones in one file")
     p.set_defaults(run=cmd_export)
 
     p = commands.add_parser("evaluate", help="evaluate a shipped model on a GarmentCodeData-layout folder")

@@ -138,3 +138,13 @@ def test_reader_training_resumes_and_exports_an_onnx_reader_that_matches_torch(s
     doubled = SketchReaderRuntime(tmp_path / "pair")
     for sketch in sketches:
         assert doubled.read(sketch).attributes == single.read(sketch).attributes
+    # The installed pair keeps its members beside a new one: one file of three, the mean of all their log-probabilities.
+    merged = export_reader([tmp_path / "run" / "ckpt.pt"], tmp_path / "pair", version="1.1.0", keep_installed=True)
+    assert merged["members"] == 3 and merged["parity_max_abs"] < 1e-4 and len(merged["training"]) == 3
+    tripled = SketchReaderRuntime(tmp_path / "pair")
+    logits = tripled.logits(sketches)  # (4, heads' classes): a mean of equal log-probabilities is that log-probability
+    np.testing.assert_allclose(logits, doubled.logits(sketches), atol=1e-5)
+    for sketch in sketches:
+        assert tripled.read(sketch).attributes == single.read(sketch).attributes
+    with pytest.raises(ValueError, match="ensemble"):  # a single reader's file holds logits, not log-probabilities
+        export_reader([tmp_path / "run" / "ckpt.pt"], tmp_path / "models", keep_installed=True)

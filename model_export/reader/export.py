@@ -7,6 +7,7 @@ give the same reading.
 from __future__ import annotations
 
 import datetime
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +37,7 @@ def export_onnx(model: torch.nn.Module, path: str | Path) -> None:
                           dynamic_axes={"sketch": {0: "batch"}, "logits": {0: "batch"}}, opset_version=17, dynamo=False)
 
 
-def reader_parity(model: torch.nn.Module, path: str | Path, drawings: int = 16, seed: int = 0) -> tuple[float, bool]:
+def reader_parity(model: Callable[[torch.Tensor], torch.Tensor], path: str | Path, drawings: int = 16, seed: int = 0) -> tuple[float, bool]:
     """(max |torch - onnx| of the logits, whether every reading is the same) on random sparse drawings."""
     import onnxruntime as ort
 
@@ -48,14 +49,71 @@ def reader_parity(model: torch.nn.Module, path: str | Path, drawings: int = 16, 
     return float(np.abs(expected - got).max()), same
 
 
-def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", metrics: dict | None = None) -> dict:
-    """One checkpoint, or several exported as one ensemble (`ReaderEnsemble`), with its manifest entry."""
+def merged_readers(first: "onnx.ModelProto", first_members: int, second: "onnx.ModelProto", second_members: int) -> "onnx.ModelProto":
+    """Two exported readers (ensembles of per-head log-probabilities, or single readers) as one graph whose
+    output is the mean over all their members: each file's output weighted by its number of members. A reader
+    whose training checkpoints are gone keeps its members this way (both graphs side by side, one input)."""
+    import onnx
+    from onnx import TensorProto, helper
+
+    parts = [onnx.compose.add_prefix(first, "a_"), onnx.compose.add_prefix(second, "b_")]
+    total = first_members + second_members
+    nodes = [helper.make_node("Identity", ["sketch"], [f"{prefix}sketch"]) for prefix in ("a_", "b_")]
+    for part in parts:
+        nodes += list(part.graph.node)
+    weights = [helper.make_tensor(f"{prefix}weight", TensorProto.FLOAT, [], [members / total])
+               for prefix, members in (("a_", first_members), ("b_", second_members))]
+    nodes += [helper.make_node("Mul", ["a_logits", "a_weight"], ["a_weighted"]),
+              helper.make_node("Mul", ["b_logits", "b_weight"], ["b_weighted"]),
+              helper.make_node("Add", ["a_weighted", "b_weighted"], ["logits"])]
+    graph = helper.make_graph(nodes, "sketch_reader", [second.graph.input[0]], [second.graph.output[0]],
+                              initializer=[t for part in parts for t in part.graph.initializer] + weights)
+    opset = max(o.version for m in (first, second) for o in m.opset_import if o.domain in ("", "ai.onnx"))
+    merged = helper.make_model(graph, opset_imports=[helper.make_opsetid("", opset)], producer_name="sewingldm")
+    merged.ir_version = max(first.ir_version, second.ir_version)
+    onnx.checker.check_model(merged)
+    return merged
+
+
+def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", metrics: dict | None = None,
+                  keep_installed: bool = False) -> dict:
+    """One checkpoint, or several exported as one ensemble (`ReaderEnsemble`), with its manifest entry.
+
+    keep_installed: the members of the reader already in `model_dir` join the new ones (`merged_readers`); the
+    parity check then compares with torch's new members and onnxruntime's installed file, averaged alike."""
+    import onnx
+    import onnxruntime as ort
+
+    from service.inference.models import read_manifest
+
     loaded = [load_reader(p) for p in ckpt_paths]
-    model = loaded[0][0] if len(loaded) == 1 else ReaderEnsemble([m for m, _ in loaded]).eval()
+    # Merged with kept members, even one new reader is exported as an ensemble: its output is then log-probabilities.
+    model = loaded[0][0] if len(loaded) == 1 and not keep_installed else ReaderEnsemble([m for m, _ in loaded]).eval()
     ckpt = loaded[0][1]
     path = Path(model_dir) / READER_FILE
+    kept_entry, kept = None, None
+    if keep_installed:
+        kept_entry = read_manifest(model_dir)["models"].get(SKETCH_READER)
+        if kept_entry is None or not path.exists():
+            raise FileNotFoundError(f"keep_installed: no installed sketch reader in {model_dir}")
+        if kept_entry["members"] < 2:  # a single reader's file holds raw logits, not log-probabilities
+            raise ValueError("keep_installed: the installed reader must be an ensemble (two members or more)")
+        if sha256_of(path) != kept_entry["files"]["reader"]["sha256"]:
+            raise RuntimeError(f"keep_installed: {path} is not the file its manifest entry names")
+        kept = onnx.load(str(path))
+        installed = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
     export_onnx(model, path)
-    parity, same = reader_parity(model, path)
+    if kept is not None:
+        onnx.save(merged_readers(kept, kept_entry["members"], onnx.load(str(path)), len(loaded)), str(path))
+        members = kept_entry["members"] + len(loaded)
+
+        def reference(x: torch.Tensor) -> torch.Tensor:  # what the merged file must compute
+            old = torch.from_numpy(installed.run(None, {"sketch": x.numpy()})[0])
+            return (kept_entry["members"] * old + len(loaded) * model(x)) / members
+
+        parity, same = reader_parity(reference, path)
+    else:
+        parity, same = reader_parity(model, path)
     if parity > 1e-4 or not same:
         raise RuntimeError(f"the ONNX reader disagrees with torch: max |d logits| {parity:.2e}, same readings {same}")
     entry = {
@@ -67,12 +125,13 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
         "heads": {head: [str(c) for c in classes] for head, classes in READER_HEADS.items()},
         "head_sizes": list(HEAD_SIZES),
         "model_config": ckpt["model_config"],
-        "parameters": sum(p.numel() for p in model.parameters()),
-        "members": len(loaded),
-        "training": [{"step": c["step"], "minutes": round(c["elapsed"], 1), "seed": c["train_config"]["seed"],
-                      "data_dirs": list(c["train_config"]["data_dirs"]), "batch_size": c["train_config"]["batch_size"],
-                      "learning_rate": c["train_config"]["learning_rate"],
-                      "validation": c["history"][-1] if c["history"] else {}} for _, c in loaded],
+        "parameters": sum(p.numel() for p in model.parameters()) + (kept_entry["parameters"] if kept_entry else 0),
+        "members": len(loaded) + (kept_entry["members"] if kept_entry else 0),
+        "training": (kept_entry["training"] if kept_entry else []) + [
+            {"step": c["step"], "minutes": round(c["elapsed"], 1), "seed": c["train_config"]["seed"],
+             "data_dirs": list(c["train_config"]["data_dirs"]), "batch_size": c["train_config"]["batch_size"],
+             "learning_rate": c["train_config"]["learning_rate"], "version": version,
+             "validation": c["history"][-1] if c["history"] else {}} for _, c in loaded],
         "parity_max_abs": parity,
         "metrics": metrics or {},
     }
