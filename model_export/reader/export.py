@@ -50,7 +50,7 @@ def reader_parity(model: Callable[[torch.Tensor], torch.Tensor], path: str | Pat
 
 
 def merged_readers(first: "onnx.ModelProto", first_members: int, second: "onnx.ModelProto", second_members: int) -> "onnx.ModelProto":
-    """Two exported readers (ensembles of per-head log-probabilities, or single readers) as one graph whose
+    """Two exported ensembles (each file's output: its members' mean per-head log-probabilities) as one graph whose
     output is the mean over all their members: each file's output weighted by its number of members. A reader
     whose training checkpoints are gone keeps its members this way (both graphs side by side, one input)."""
     import onnx
@@ -91,7 +91,7 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
     model = loaded[0][0] if len(loaded) == 1 and not keep_installed else ReaderEnsemble([m for m, _ in loaded]).eval()
     ckpt = loaded[0][1]
     path = Path(model_dir) / READER_FILE
-    kept_entry, kept = None, None
+    kept_entry, kept, kept_members = None, None, 0
     if keep_installed:
         kept_entry = read_manifest(model_dir)["models"].get(SKETCH_READER)
         if kept_entry is None or not path.exists():
@@ -100,16 +100,16 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
             raise ValueError("keep_installed: the installed reader must be an ensemble (two members or more)")
         if sha256_of(path) != kept_entry["files"]["reader"]["sha256"]:
             raise RuntimeError(f"keep_installed: {path} is not the file its manifest entry names")
-        kept = onnx.load(str(path))
+        kept, kept_members = onnx.load(str(path)), kept_entry["members"]
         installed = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
     export_onnx(model, path)
+    members = kept_members + len(loaded)
     if kept is not None:
-        onnx.save(merged_readers(kept, kept_entry["members"], onnx.load(str(path)), len(loaded)), str(path))
-        members = kept_entry["members"] + len(loaded)
+        onnx.save(merged_readers(kept, kept_members, onnx.load(str(path)), len(loaded)), str(path))
 
         def reference(x: torch.Tensor) -> torch.Tensor:  # what the merged file must compute
             old = torch.from_numpy(installed.run(None, {"sketch": x.numpy()})[0])
-            return (kept_entry["members"] * old + len(loaded) * model(x)) / members
+            return (kept_members * old + len(loaded) * model(x)) / members
 
         parity, same = reader_parity(reference, path)
     else:
@@ -126,7 +126,7 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
         "head_sizes": list(HEAD_SIZES),
         "model_config": ckpt["model_config"],
         "parameters": sum(p.numel() for p in model.parameters()) + (kept_entry["parameters"] if kept_entry else 0),
-        "members": len(loaded) + (kept_entry["members"] if kept_entry else 0),
+        "members": members,
         "training": (kept_entry["training"] if kept_entry else []) + [
             {"step": c["step"], "minutes": round(c["elapsed"], 1), "seed": c["train_config"]["seed"],
              "data_dirs": list(c["train_config"]["data_dirs"]), "batch_size": c["train_config"]["batch_size"],
