@@ -3,7 +3,9 @@
 # probability 0.25). Data: runs/dataset5 (scripts/generator2_data.sh): the shared samples, the 7,000 engine
 # designs on the mean body, and the engine's body-varied re-makes of the shared designs (each on two sampled
 # bodies; variants stay on their design's side of the split), so that the body condition has bodies to learn from.
-# 1,400 steps / 45 min (1.2.0's step 2 trained 1,391).
+# 1,400 steps (1.2.0's step 2 trained 1,391). Session 12: 110 minutes instead of 45, so that the steps, not the clock,
+# end the cosine on an AVX2-only machine (about 4 s a step there); runs/dataset5's sketches redrawn on the session-12
+# drape (hoods worn up, sleeves over the bodice), as people draw them and as sketch-reader 1.1.0 was trained.
 dataset_dir: runs/dataset5
 model_dir: service/models
 out_dir: runs/dit2_cond
@@ -15,7 +17,7 @@ learning_rate: 0.0002
 min_learning_rate: 0.00001
 warmup_steps: 100
 max_steps: 1400
-max_minutes: 45
+max_minutes: 110
 eval_interval: 100
 sketch_drop: 0.25
 threads: 2
