@@ -34,6 +34,7 @@ import numpy as np
 
 from ..pattern import curves
 from ..pattern.geometry import outline_of_polylines, panels_edge_polylines, polygon_area
+from ..pattern.panel_slots import panel_label
 from ..pattern.placement import euler_to_matrix, panel_to_world
 from ..pattern.spec import Panel, Specification
 from .body import complete_measurements
@@ -54,11 +55,6 @@ PANTS_BLEND_CM = 6.0  # pants turn from the torso tube to the leg tube over this
 TORSO_SHAPE = {"neck": (0.8, -1.9), "shoulder": (0.42, -2.8), "bust": (0.75, 0.35), "underbust": (0.76, 0.5),
                "waist": (0.77, 2.0), "hips": (0.67, -1.6), "crotch": (0.55, -0.6), "thigh": (0.5, 0.0),
                "knee": (0.4, -2.0), "ankle": (0.38, -4.5)}
-
-
-def is_sleeve(name: str) -> bool:
-    """A panel of a sleeve or its cuff, by GarmentCode's panel names."""
-    return "sleeve" in name or name.startswith("sl_")
 
 
 @dataclass(frozen=True)
@@ -175,7 +171,7 @@ class BodyProxy:
         """The tube a placed panel (world outline (M, 3)) hangs on: by its name where that says, else by where it is."""
         centre = world.mean(axis=0)
         sign = 1.0 if centre[0] >= 0 else -1.0
-        if is_sleeve(name):
+        if panel_label(name) == "arm":  # sleeves and their cuffs
             return self.arms[sign]
         if "hood" in name or ("collar" in name and centre[1] > self.heights["neck"] - 2.0):
             return self.head
@@ -274,7 +270,7 @@ def _layer(name: str) -> str:
 
     Cuffs share the layer of their sleeve or trouser leg (they lie below it, so no width is counted twice):
     one layer has one drop profile, so a cuff stays on the hem it is sewn to."""
-    if is_sleeve(name):
+    if panel_label(name) == "arm":
         return "sleeve"
     for key in ("wb_", "hood", "collar", "torso", "pant"):
         if key in name:

@@ -25,7 +25,8 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFilter
 
 from ..pattern.geometry import outline
-from .drape import BodyProxy, drape_pattern, is_sleeve
+from .drape import BodyProxy, drape_pattern
+from ..pattern.panel_slots import panel_label
 from ..pattern.placement import euler_to_matrix, panel_to_world
 from ..pattern.render import BODY_FRAME_CM
 from ..pattern.spec import Specification
@@ -87,7 +88,7 @@ def draped_views(spec: Specification, body: Mapping[str, float] | None = None, p
     for p in drape_pattern(spec, body, proxy, folds=folds):
         parts = [(p.outline, p.folds)] if not p.surface else [(part, []) for part in p.surface]
         placed += parts
-        on_top += [is_sleeve(p.name)] * len(parts)
+        on_top += [panel_label(p.name) == "arm"] * len(parts)  # sleeves and their cuffs
     return _views(placed, on_top)
 
 
