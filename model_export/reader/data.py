@@ -26,7 +26,7 @@ from tqdm import tqdm
 
 from model_export.data import find_samples, is_validation_id
 from model_export.dataset import sample_body, sample_design, sample_rng
-from service.conditions.attributes import design_attributes
+from service.conditions.attributes import GarmentAttributes, design_attributes
 from service.conditions.drape import BodyProxy
 from service.conditions.sketch import (
     SKETCH_SIZE, SketchError, draped_views, draw_outlines, preprocess_sketch, projected_views, random_style,
@@ -44,10 +44,11 @@ HANGING_SLEEVES = ("three quarter", "long")
 STYLE_TRIES = 5  # a style can be too faint to leave any ink (thin, light, blurred); another is drawn
 
 
-def reader_drawings(sample, seed: int, variants: int) -> np.ndarray:
-    """K front drawings of one sample as worn and one of its panels laid flat, (K + 1, 128, 128) uint8 (ink 255)."""
+def reader_drawings(sample, attributes: GarmentAttributes, seed: int, variants: int) -> np.ndarray:
+    """K front drawings of one sample (its design's `attributes`) as worn and one of its panels laid flat,
+    (K + 1, 128, 128) uint8 (ink 255)."""
     rng = sample_rng(sample.sample_id, seed, "reader")
-    hanging = design_attributes(sample_design(sample)).sleeve_length in HANGING_SLEEVES and rng.random() < HANGING_SHARE
+    hanging = attributes.sleeve_length in HANGING_SLEEVES and rng.random() < HANGING_SHARE
     proxy = BodyProxy(sample_body(sample), arm_pose_deg=float(rng.uniform(*(HANGING_POSE_DEG if hanging else ARM_POSE_DEG))))
     spec = sample.load_pattern()
     views = [draped_views(spec, proxy=proxy)["front"]] * variants + [projected_views(spec)["front"]]
@@ -75,13 +76,14 @@ def build_reader_set(src: str | Path, out: str | Path, variants: int = 3, seed: 
     sketches, labels, ids, skipped = [], [], [], []
     started = time.perf_counter()
     for sample in tqdm(samples, desc="reader set", unit="sample"):
+        attributes = design_attributes(sample_design(sample))
         try:
-            drawings = reader_drawings(sample, seed, variants)
+            drawings = reader_drawings(sample, attributes, seed, variants)
         except (SpecificationError, SketchError) as error:
             skipped.append({"id": sample.sample_id, "reason": str(error)})
             continue
         sketches.append(drawings)
-        labels.append(reader_labels(dataclasses.asdict(design_attributes(sample_design(sample)))))
+        labels.append(reader_labels(dataclasses.asdict(attributes)))
         ids.append(sample.sample_id)
     seconds = time.perf_counter() - started
     validation = np.array([is_validation_id(i) for i in ids])
