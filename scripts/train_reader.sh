@@ -28,8 +28,10 @@ fi
 [ -f runs/reader_tops/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/engine_tops --out runs/reader_tops --variants 4 > runs/reader_tops.log 2>&1
 # Two seeds side by side, one thread each (faster on two cores than one after the other at two threads).
 .venv/bin/sewingldm train reader --config model_export/configs/reader_hang.yaml >> runs/reader_h0.log 2>&1 &
+first=$!
 .venv/bin/sewingldm train reader --config model_export/configs/reader_hang_seed1.yaml >> runs/reader_h1.log 2>&1 &
-wait
+second=$!
+wait "$first"; wait "$second"  # each by its id, so that set -e stops the script when either run fails
 # Into a candidate folder; sketch-reader 1.1.0 is these two with the two members of 1.0.0, whose checkpoints are gone:
 #   sewingldm export reader --ckpt runs/reader_h0/ckpt.pt,runs/reader_h1/ckpt.pt --version 1.1.0 --keep-installed
 # (run on 1.0.0's folder; docs/results.md, session 12).
