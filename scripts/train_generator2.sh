@@ -2,7 +2,7 @@
 # Generator 2 (pattern-diffusion 1.3.0, the installed auto-encoder's latent), end to end; every stage resumes
 # or skips what exists, so a rerun after an interruption continues where it stopped:
 #   nohup bash scripts/train_generator2.sh > runs/train_generator2.out 2>&1 &
-# 1. the data (scripts/generator2_data.sh: runs/dataset4 for step 1, runs/dataset5 for step 2);
+# 1. the data (scripts/generator2_data.sh: runs/dataset4 for step 1, runs/dataset6 for step 2);
 # 2. step 1, text (model_export/configs/diffusion_text2.yaml -> runs/dit2_text, log runs/dit2_text.log);
 # 3. step 2, sketch and body (diffusion_cond2.yaml -> runs/dit2_cond, log runs/dit2_cond.log);
 # 4. the export into a candidate folder (runs/models_gen2; service/models is not touched);

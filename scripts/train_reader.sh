@@ -10,18 +10,7 @@ SRC="${GARMENTCODEDATA:-../shared/data/garmentcodedata}"
 bash scripts/engine_data.sh --pairs-only
 [ -d runs/combined ] || bash scripts/link_samples.sh runs/combined "$SRC" runs/engine_bodies
 if [ ! -d runs/engine_tops ]; then
-  rm -rf runs/top_designs && mkdir -p runs/top_designs
-  .venv/bin/python - "$SRC" runs/top_designs <<'PY'
-import sys
-from pathlib import Path
-from model_export.data import find_samples
-from model_export.dataset import sample_design
-from service.conditions.attributes import NONE, design_attributes
-src, out = sys.argv[1], Path(sys.argv[2])
-for sample in find_samples(src):
-    if design_attributes(sample_design(sample)).top not in (None, NONE):  # links, not copies
-        (out / sample.sample_id).symlink_to(sample.specification.parent.resolve())
-PY
+  bash scripts/top_designs.sh runs/top_designs "$SRC"
   .venv/bin/sewingldm engine sample --designs runs/top_designs --bodies 1 --seed 11 --out runs/engine_tops > runs/engine_tops.log 2>&1
 fi
 [ -f runs/reader_base/reader_set.json ] || .venv/bin/sewingldm dataset reader --src runs/combined --out runs/reader_base --variants 4 > runs/reader_base.log 2>&1

@@ -87,6 +87,26 @@ def test_the_vertex_loss_is_off_unless_weighted_and_zero_on_the_truth():
     assert autoencoder_losses(x, x, pairs, vector_std, (5.0, 1.0, 1.0, 1.0, 2.0), vector_mean)["vertex"] < 1e-12
 
 
+def test_the_placement_loss_is_a_panels_translation_error_in_cm_and_off_unless_weighted():
+    """A whole panel moved by (dx, dy, dz) cm costs ((d / 10 cm)^2 summed) over the pattern's panels; its edge rows
+    agree, so the panel mean is the move itself."""
+    x, pairs, vector_std = _skirt_batch()
+    translation_std = torch.tensor([10.0, 20.0, 40.0])
+    rows = slice(24 * 37, 25 * 37)  # skirt_front's slot
+    real = x[0, rows, rep.EDGE_MASK] > 0
+    move_cm = torch.tensor([3.0, -4.0, 2.0])
+    pred = x.clone()
+    pred[0, rows, rep.TRANSLATION] += torch.where(real[:, None], move_cm / translation_std, 0.0)
+    weights = (5.0, 1.0, 1.0, 1.0, 0.0, 4.0)
+    off = autoencoder_losses(pred, x, pairs, vector_std)
+    on = autoencoder_losses(pred, x, pairs, vector_std, weights, translation_std=translation_std)
+    panels = int((x[0, :, rep.EDGE_MASK] > 0).reshape(rep.NUM_SLOTS, -1).any(-1).sum())
+    assert "placement" not in off and "vertex" not in on
+    assert torch.isclose(on["placement"], ((move_cm / 10.0) ** 2).sum() / panels)
+    assert torch.isclose(on["loss"], off["loss"] + 4.0 * on["placement"])
+    assert autoencoder_losses(x, x, pairs, vector_std, weights, translation_std=translation_std)["placement"] < 1e-12
+
+
 def _tiny_config(tmp_path, data_dir, steps, **overrides):
     config = {"data_dirs": [str(data_dir)], "out_dir": str(tmp_path / "run"), "model": "AE-Tiny", "batch_size": 4,
               "max_steps": steps, "eval_interval": 2, "warmup_steps": 1, "plot_path": str(tmp_path / "curves.png"),
@@ -119,12 +139,13 @@ def test_training_runs_checkpoints_plots_and_resumes(tmp_path):
     assert torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["step"] == 6
 
 
-def test_training_with_the_vertex_loss_weighted_records_it(tmp_path):
+def test_training_with_the_vertex_and_placement_losses_weighted_records_them(tmp_path):
     _write_samples(tmp_path / "data", 8)
-    train(_tiny_config(tmp_path, tmp_path / "data", 2, loss_weights=[5.0, 1.0, 1.0, 1.0, 2.0]))
+    train(_tiny_config(tmp_path, tmp_path / "data", 2, loss_weights=[5.0, 1.0, 1.0, 1.0, 2.0, 3.0]))
     history = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["history"]
-    assert all(np.isfinite(row["vertex"]) for row in history if "vertex" in row)
-    assert any("vertex" in row for row in history if row.get("split") == "val")
+    for term in ("vertex", "placement"):
+        assert all(np.isfinite(row[term]) for row in history if term in row)
+        assert any(term in row for row in history if row.get("split") == "val")
 
 
 def test_unknown_config_keys_are_rejected(tmp_path):

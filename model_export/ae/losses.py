@@ -1,5 +1,6 @@
 """The auto-encoder's losses, as in the paper: lambda_1 L_rec + lambda_2 L_panel + lambda_3 L_stitch + lambda_4 L_BCE,
-and an optional lambda_5 L_vertex (ours, session 11): the vertex error that Panel L2 measures.
+an optional lambda_5 L_vertex (ours, session 11): the vertex error that Panel L2 measures, and an optional
+lambda_6 L_placement (ours, session 13): each panel's translation, which the vertex term alone let drift.
 
 All on standardized features (B, R, 29), R = 39 * 37 edge rows; `real` marks the ground truth's edges.
 """
@@ -15,6 +16,7 @@ CONTINUOUS = torch.as_tensor(rep.CONTINUOUS_COLUMNS)
 BINARY = torch.as_tensor(rep.BINARY_COLUMNS)
 LOOP_SCALE_CM = 10.0  # a loop left open by this much costs 1
 VERTEX_SCALE_CM = 10.0  # a vertex this far from the truth's costs 1
+PLACEMENT_SCALE_CM = 10.0  # a panel placed this far from the truth's place costs 1
 
 
 def closed_loop_vertex_errors(edge_errors: torch.Tensor, edge_lengths: torch.Tensor, real: torch.Tensor) -> torch.Tensor:
@@ -30,9 +32,11 @@ def closed_loop_vertex_errors(edge_errors: torch.Tensor, edge_lengths: torch.Ten
     return (walked - share[..., None] * gap) * real[..., None]
 
 
-def autoencoder_losses(pred, target, stitch_pairs, vector_std, weights=(5.0, 1.0, 1.0, 1.0), vector_mean=None) -> dict[str, torch.Tensor]:
+def autoencoder_losses(pred, target, stitch_pairs, vector_std, weights=(5.0, 1.0, 1.0, 1.0), vector_mean=None,
+                       translation_std=None) -> dict[str, torch.Tensor]:
     """pred, target (B, R, 29); stitch_pairs (B, P, 2) row indices, -1 padded; vector_std, vector_mean (2,) cm of the
-    edge vector columns (the mean only for L_vertex). `weights`: lambda_1..4, and lambda_5 of L_vertex (0 if absent)."""
+    edge vector columns (the mean only for L_vertex); translation_std (3,) cm of the translation columns (only for
+    L_placement). `weights`: lambda_1..4, then lambda_5 of L_vertex and lambda_6 of L_placement (0 if absent)."""
     real = target[..., rep.EDGE_MASK] > 0  # (B, R)
     real_f = real.float()
     n_real = real_f.sum().clamp(min=1.0)
@@ -72,5 +76,16 @@ def autoencoder_losses(pred, target, stitch_pairs, vector_std, weights=(5.0, 1.0
         lengths = (target[..., 0:2] * vector_std + vector_mean).reshape(shape).norm(dim=-1)  # (B, 39, E) cm
         vertex_err = closed_loop_vertex_errors(errors, lengths, real_f.reshape(b, rep.NUM_SLOTS, -1))
         losses["vertex"] = ((vertex_err / VERTEX_SCALE_CM) ** 2).sum(-1).sum() / n_real
-        losses["loss"] = total + weights[4] * losses["vertex"]
+        losses["loss"] = losses["loss"] + weights[4] * losses["vertex"]
+    if len(weights) > 5 and weights[5]:
+        # L_placement: each panel's translation as the decoder's repair reads it (the mean over the panel's edge
+        # rows), against the truth's, in cm. The panel's 3D place decides which edges a stitch can pair, so a
+        # decoder that trades placement for outline precision loses stitches (session 11's vertex fine-tune).
+        shape = (b, rep.NUM_SLOTS, -1, 3)
+        real_rows = real_f.reshape(b, rep.NUM_SLOTS, -1, 1)  # (B, 39, E, 1)
+        offsets = ((pred[..., rep.TRANSLATION] - target[..., rep.TRANSLATION]) * translation_std).reshape(shape)  # (B, 39, E, 3) cm
+        panel_offset = (offsets * real_rows).sum(2) / real_rows.sum(2).clamp(min=1.0)  # (B, 39, 3) cm
+        placement = ((panel_offset / PLACEMENT_SCALE_CM) ** 2).sum(-1)  # (B, 39)
+        losses["placement"] = placement.mul(real_panels).sum() / real_panels.sum().clamp(min=1.0)
+        losses["loss"] = losses["loss"] + weights[5] * losses["placement"]
     return losses

@@ -97,20 +97,29 @@ def learning_rate(cfg: TrainConfig, step: int) -> float:
     return cfg.min_learning_rate + 0.5 * (1 + math.cos(math.pi * progress)) * (cfg.learning_rate - cfg.min_learning_rate)
 
 
+def loss_scales(stats: FeatureStatistics) -> dict[str, torch.Tensor]:
+    """The cm statistics the losses read (`autoencoder_losses`' keywords): the edge vectors' std and mean, the
+    translations' std."""
+    as_tensor = lambda values: torch.tensor(values, dtype=torch.float32)  # noqa: E731
+    return {"vector_std": as_tensor(stats.std[rep.EDGE_VECTOR]), "vector_mean": as_tensor(stats.mean[rep.EDGE_VECTOR]),
+            "translation_std": as_tensor(stats.std[rep.TRANSLATION])}
+
+
 @torch.no_grad()
-def evaluate_split(model, split: PreparedSplit, vector_std, cfg: TrainConfig, vector_mean=None) -> dict[str, float]:
-    """Mean losses over a split, plus the mean edge-vector error in cm on real edges."""
+def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig) -> dict[str, float]:
+    """Mean losses over a split, plus the mean edge-vector error in cm on real edges. `scales`: the losses' cm
+    statistics (`loss_scales`)."""
     model.eval()
     totals: dict[str, float] = {}
     vector_err, n_edges = 0.0, 0
     for start in range(0, len(split.ids), cfg.batch_size):
         x = split.features[start : start + cfg.batch_size]
         pred, _ = model(x)
-        losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], vector_std, cfg.loss_weights, vector_mean)
+        losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], weights=cfg.loss_weights, **scales)
         for key, value in losses.items():
             totals[key] = totals.get(key, 0.0) + float(value) * len(x)
         real = x[..., rep.EDGE_MASK] > 0
-        err = ((pred[..., 0:2] - x[..., 0:2]) * vector_std).norm(dim=-1)
+        err = ((pred[..., 0:2] - x[..., 0:2]) * scales["vector_std"]).norm(dim=-1)
         vector_err += float(err[real].sum())
         n_edges += int(real.sum())
     model.train()
@@ -171,8 +180,7 @@ def train(cfg: TrainConfig) -> dict:
         stats = start_stats if start_stats is not None else compute_statistics(list(raw_train))
     train_split = prepare_split(raw_train, train_ids, stats)
     val_split = prepare_split(raw_val, val_ids, stats)
-    vector_std = torch.tensor(stats.std[0:2], dtype=torch.float32)
-    vector_mean = torch.tensor(stats.mean[0:2], dtype=torch.float32)
+    scales = loss_scales(stats)
 
     if resume:
         model_cfg = AutoEncoderConfig(**resume["model_config"])
@@ -208,7 +216,7 @@ def train(cfg: TrainConfig) -> dict:
         for group in optimizer.param_groups:
             group["lr"] = learning_rate(cfg, step)
         pred, _ = model(x)
-        losses = autoencoder_losses(pred, x, pairs, vector_std, cfg.loss_weights, vector_mean)
+        losses = autoencoder_losses(pred, x, pairs, weights=cfg.loss_weights, **scales)
         optimizer.zero_grad(set_to_none=True)
         losses["loss"].backward()
         torch.nn.utils.clip_grad_norm_(trained, 1.0)
@@ -221,13 +229,13 @@ def train(cfg: TrainConfig) -> dict:
             count = cfg.eval_interval if step % cfg.eval_interval == 0 else step % cfg.eval_interval
             history.append({"split": "train", "step": step, **{k: v / count for k, v in running.items()}})
             running = {}
-            val = evaluate_split(model, val_split, vector_std, cfg, vector_mean)
+            val = evaluate_split(model, val_split, scales, cfg)
             history.append({"split": "val", "step": step, **val})
             progress.set_postfix(val_loss=f"{val['loss']:.4f}", edge_cm=f"{val['edge_vector_cm']:.3f}")
             save()
             plot_history(history, cfg.plot_path)
     progress.close()
-    val = evaluate_split(model, val_split, vector_std, cfg, vector_mean)
+    val = evaluate_split(model, val_split, scales, cfg)
     history.append({"split": "val", "step": step, **val})
     save()
     plot_history(history, cfg.plot_path)

@@ -6,7 +6,9 @@
 # 1,400 steps (1.2.0's step 2 trained 1,391). Session 12: 110 minutes instead of 45, so that the steps, not the clock,
 # end the cosine on an AVX2-only machine (about 4 s a step there); runs/dataset5's sketches redrawn on the session-12
 # drape (hoods worn up, sleeves over the bodice), as people draw them and as sketch-reader 1.1.0 was trained.
-dataset_dir: runs/dataset5
+# Session 13: runs/dataset6, which adds the engine's hooded-top edits of 1,000 shared designs (sleeved hooded tops
+# were 48 of 9,761 designs; scripts/generator2_data.sh).
+dataset_dir: runs/dataset6
 model_dir: service/models
 out_dir: runs/dit2_cond
 step: 2
