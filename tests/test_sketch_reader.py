@@ -51,6 +51,32 @@ def test_labels_read_back_as_the_same_garment(name):
         k: v for k, v in attributes.known().items() if k in reading.known()}
 
 
+def _logits_with(labels: np.ndarray, head: str, probabilities: dict) -> np.ndarray:
+    """One-hot logits of `labels`, with `head`'s logits set so that its softmax is `probabilities` (class -> p)."""
+    logits = one_hot_logits(labels)
+    positions = split_logits(np.arange(NUM_LOGITS))[head]
+    classes = READER_HEADS[head]
+    logits[positions] = np.log([probabilities.get(c, 1e-9) for c in classes])
+    return logits
+
+
+def test_sleeves_are_read_from_the_mass_of_all_sleeved_classes_not_the_likeliest_one():
+    labels = reader_labels(dataclasses.asdict(GARMENTS["hoodie"]))
+    split = {"sleeveless": 0.47, "short": 0.36, "elbow length": 0.07, "three quarter": 0.06, "long": 0.04}
+    assert reading_from_logits(_logits_with(labels, "sleeve_length", split)).attributes.sleeve_length == "short"
+    bare = {"sleeveless": 0.55, "short": 0.2, "elbow length": 0.1, "three quarter": 0.1, "long": 0.05}
+    assert reading_from_logits(_logits_with(labels, "sleeve_length", bare)).attributes.sleeve_length == "sleeveless"
+
+
+def test_a_dress_has_a_skirt_when_the_skirt_classes_together_outweigh_none():
+    labels = reader_labels(dataclasses.asdict(GARMENTS["strapless dress"]))
+    skirts = [c for c in READER_HEADS["bottom"] if c not in (NONE, "pants")]
+    spread = {NONE: 0.4, "pants": 0.1, **{c: 0.5 / len(skirts) for c in skirts}}
+    assert reading_from_logits(_logits_with(labels, "bottom", spread)).attributes.bottom in skirts
+    alone = {NONE: 0.6, "pants": 0.05, **{c: 0.35 / len(skirts) for c in skirts}}
+    assert reading_from_logits(_logits_with(labels, "bottom", alone)).attributes.bottom == NONE
+
+
 def test_labels_that_do_not_apply_are_ignored():
     labels = dict(zip(READER_HEADS, reader_labels(dataclasses.asdict(GARMENTS["pencil skirt"]))))
     assert labels["sleeve_length"] == labels["top_length"] == labels["strapless"] == IGNORE

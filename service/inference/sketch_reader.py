@@ -75,6 +75,17 @@ class SketchReading:
     confidence: dict[str, float]
 
 
+def _absent_or_best(probs: np.ndarray, absent: int, present: list[int]) -> int:
+    """A part that is there or not, and if there, which kind: `absent` where its probability is at least that of
+    all the `present` classes together, else the likeliest of them. Whether a drawing has sleeves is asked of the
+    whole mass of the sleeved classes: a short sleeve read as short 0.36, elbow 0.07, 3/4 0.06, long 0.03 is a
+    sleeve (0.53), even where "sleeveless" (0.47) is the likeliest single class. (On the reader's validation
+    drawings, sleeves or not read right 96.4% of the time this way, 95.7% by the argmax; session 13.)"""
+    if probs[absent] >= sum(probs[i] for i in present):
+        return absent
+    return max(present, key=lambda i: probs[i])
+
+
 def reading_from_logits(logits: np.ndarray) -> SketchReading:
     """(NUM_LOGITS,) -> a consistent reading: the kind decides which parts exist, the parts their details.
 
@@ -98,11 +109,14 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
         fields["bottom"] = bottom_classes[max(skirts, key=lambda i: probs["bottom"][i])]
     elif kind == "dress":
         # A dress is a top with a skirt, or a long top alone (GarmentCode's shirt dress): the bottom head says which.
-        options = [i for i, c in enumerate(bottom_classes) if c != "pants"]
-        fields["bottom"] = bottom_classes[max(options, key=lambda i: probs["bottom"][i])]
+        skirts = [i for i, c in enumerate(bottom_classes) if c not in (NONE, "pants")]
+        fields["bottom"] = bottom_classes[_absent_or_best(probs["bottom"], bottom_classes.index(NONE), skirts)]
     else:
         fields["bottom"] = NONE
     if has_top:
+        sleeveless = SLEEVE_LENGTHS.index("sleeveless")
+        sleeved = [i for i in range(len(SLEEVE_LENGTHS)) if i != sleeveless]
+        best["sleeve_length"] = _absent_or_best(probs["sleeve_length"], sleeveless, sleeved)
         sleeve = SLEEVE_LENGTHS[best["sleeve_length"]]
         collar = READER_HEADS["collar"][best["collar"]]
         strapless = bool(READER_HEADS["strapless"][best["strapless"]])
