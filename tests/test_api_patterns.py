@@ -47,7 +47,7 @@ def test_encode_returns_the_latent_its_shape_and_the_model(client, skirt_documen
     assert body["shape"] == LATENT_SHAPE
     assert [len(body["latent"]), len(body["latent"][0])] == LATENT_SHAPE
     assert {v for row in body["latent"] for v in row} <= {-1.0, -0.5, 0.0, 0.5, 1.0}  # the FSQ grid (2 levels)
-    assert body["model"] == {"name": "pattern-autoencoder", "version": "1.1.2"}
+    assert body["model"] == {"name": "pattern-autoencoder", "version": "1.2.0"}
 
 
 def test_encode_is_deterministic(client, skirt_document):

@@ -51,7 +51,7 @@ def base_url():
 def test_the_deployment_serves_on_loopback(base_url):
     assert httpx.get(f"{base_url}/livez").json() == {"status": "ok"}
     ready = httpx.get(f"{base_url}/readyz").json()
-    assert {"name": "pattern-autoencoder", "version": "1.1.2"} in ready["models"]
+    assert {"name": "pattern-autoencoder", "version": "1.2.0"} in ready["models"]
     if "pattern-generator" not in ready["unavailable"]:
         response = httpx.post(f"{base_url}/generate", data={"prompt": "a knee-length skirt", "seed": "1", "steps": "4"},
                               files={"sketch": ("s.png", png_bytes(), "image/png")}, timeout=120)

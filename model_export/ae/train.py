@@ -137,11 +137,12 @@ def plot_history(history: list[dict], path: str | Path) -> None:
     train = [h for h in history if h["split"] == "train"]
     val = [h for h in history if h["split"] == "val"]
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
-    vertex = ("vertex",) if history and all("vertex" in h for h in history) else ()  # the optional lambda_5 term
-    for key in ("loss", "rec", "panel", "stitch", "bce") + vertex:
+    # the optional lambda_5 and lambda_6 terms, where the run weighted them
+    optional = tuple(key for key in ("vertex", "placement") if history and all(key in h for h in history))
+    for key in ("loss", "rec", "panel", "stitch", "bce") + optional:
         axes[0].plot([h["step"] for h in train], [h[key] for h in train], label=f"train {key}")
     axes[0].set_yscale("log"); axes[0].set_xlabel("step"); axes[0].legend(fontsize=7); axes[0].set_title("training losses")
-    for key in ("loss", "rec", "bce") + vertex:
+    for key in ("loss", "rec", "bce") + optional:
         axes[1].plot([h["step"] for h in val], [h[key] for h in val], marker="o", label=f"val {key}")
     axes[1].set_yscale("log"); axes[1].set_xlabel("step"); axes[1].legend(fontsize=7); axes[1].set_title("validation losses")
     axes[2].plot([h["step"] for h in val], [h["edge_vector_cm"] for h in val], marker="o")
