@@ -98,6 +98,7 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
     fields: dict[str, Any] = {"kind": kind}
     has_top = kind in ("top", "dress", "jumpsuit")
     top_classes, bottom_classes = READER_HEADS["top"], READER_HEADS["bottom"]
+    skirts = [i for i, c in enumerate(bottom_classes) if c not in (NONE, "pants")]
     if has_top:
         fields["top"] = top_classes[1 + int(np.argmax(probs["top"][1:]))]
     else:
@@ -105,11 +106,9 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
     if kind in ("pants", "jumpsuit"):
         fields["bottom"] = "pants"
     elif kind == "skirt":
-        skirts = [i for i, c in enumerate(bottom_classes) if c not in (NONE, "pants")]
         fields["bottom"] = bottom_classes[max(skirts, key=lambda i: probs["bottom"][i])]
     elif kind == "dress":
         # A dress is a top with a skirt, or a long top alone (GarmentCode's shirt dress): the bottom head says which.
-        skirts = [i for i, c in enumerate(bottom_classes) if c not in (NONE, "pants")]
         fields["bottom"] = bottom_classes[_absent_or_best(probs["bottom"], bottom_classes.index(NONE), skirts)]
     else:
         fields["bottom"] = NONE
