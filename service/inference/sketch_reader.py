@@ -36,6 +36,11 @@ READER_HEADS: dict[str, tuple] = {
 }
 HEAD_SIZES: tuple[int, ...] = tuple(len(classes) for classes in READER_HEADS.values())
 NUM_LOGITS = sum(HEAD_SIZES)
+# The classes of the parts that may be absent (`_absent_or_best`), as indices into their heads.
+NO_BOTTOM = READER_HEADS["bottom"].index(NONE)
+SKIRTS = [i for i, c in enumerate(READER_HEADS["bottom"]) if c not in (NONE, "pants")]
+SLEEVELESS = SLEEVE_LENGTHS.index("sleeveless")
+SLEEVED = [i for i in range(len(SLEEVE_LENGTHS)) if i != SLEEVELESS]
 
 
 def reader_labels(attributes: Mapping[str, Any]) -> np.ndarray:
@@ -98,7 +103,6 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
     fields: dict[str, Any] = {"kind": kind}
     has_top = kind in ("top", "dress", "jumpsuit")
     top_classes, bottom_classes = READER_HEADS["top"], READER_HEADS["bottom"]
-    skirts = [i for i, c in enumerate(bottom_classes) if c not in (NONE, "pants")]
     if has_top:
         fields["top"] = top_classes[1 + int(np.argmax(probs["top"][1:]))]
     else:
@@ -106,16 +110,14 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
     if kind in ("pants", "jumpsuit"):
         fields["bottom"] = "pants"
     elif kind == "skirt":
-        fields["bottom"] = bottom_classes[max(skirts, key=lambda i: probs["bottom"][i])]
+        fields["bottom"] = bottom_classes[max(SKIRTS, key=lambda i: probs["bottom"][i])]
     elif kind == "dress":
         # A dress is a top with a skirt, or a long top alone (GarmentCode's shirt dress): the bottom head says which.
-        fields["bottom"] = bottom_classes[_absent_or_best(probs["bottom"], bottom_classes.index(NONE), skirts)]
+        fields["bottom"] = bottom_classes[_absent_or_best(probs["bottom"], NO_BOTTOM, SKIRTS)]
     else:
         fields["bottom"] = NONE
     if has_top:
-        sleeveless = SLEEVE_LENGTHS.index("sleeveless")
-        sleeved = [i for i in range(len(SLEEVE_LENGTHS)) if i != sleeveless]
-        best["sleeve_length"] = _absent_or_best(probs["sleeve_length"], sleeveless, sleeved)
+        best["sleeve_length"] = _absent_or_best(probs["sleeve_length"], SLEEVELESS, SLEEVED)
         sleeve = SLEEVE_LENGTHS[best["sleeve_length"]]
         collar = READER_HEADS["collar"][best["collar"]]
         strapless = bool(READER_HEADS["strapless"][best["strapless"]])
