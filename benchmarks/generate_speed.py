@@ -3,7 +3,8 @@
     python benchmarks/generate_speed.py [--steps 12] [--guidance 3] [--repeats 20] [--threads T] [--sketch]
 
 Prints, median and p90 over the prompts: the text encoder, the whole sampler (all steps, guidance batched),
-the decoder with repair and validation, and end to end; plus the denoiser's FLOPs per call and per pattern.
+the decoder with repair and validation, and end to end; plus the denoiser's FLOPs: the context graph (once per
+request, for both guidance passes), each step's call, and the whole pattern.
 """
 
 from __future__ import annotations
@@ -65,12 +66,13 @@ def main() -> None:
         sampler_ms.append((t2 - t1) * 1e3)
         decode_ms.append((t3 - t2) * 1e3)
         total_ms.append((t4 - t3) * 1e3)
-    flops = generator.denoiser.entry.get("flops_per_call", 0)
+    flops = generator.denoiser.entry["flops"]  # {"context": once per request and pass, "step": per call and pass}
+    per_pattern = 2 * flops["context"] + 2 * args.steps * flops["step"]
     for name, values in (("text encoder", text_ms), ("sampler", sampler_ms), ("decode+repair", decode_ms), ("generate() end to end", total_ms)):
         print(f"{name:>22}: median {statistics.median(values):7.1f} ms, p90 {percentile(values, 90):7.1f} ms")
     print(
-        f"summary: {args.steps} steps x 2 (guidance) = {2 * args.steps} denoiser evaluations, {flops / 1e9:.2f} GFLOP per call, "
-        f"{2 * args.steps * flops / 1e9:.1f} GFLOP per pattern; sampler median {statistics.median(sampler_ms) / 1e3:.3f} s, "
+        f"summary: {args.steps} steps x 2 (guidance) = {2 * args.steps} denoiser evaluations, {flops['step'] / 1e9:.2f} GFLOP per call "
+        f"after a context of {flops['context'] / 1e9:.2f} GFLOP x 2, {per_pattern / 1e9:.1f} GFLOP per pattern; sampler median {statistics.median(sampler_ms) / 1e3:.3f} s, "
         f"end to end median {statistics.median(total_ms) / 1e3:.3f} s"
     )
 

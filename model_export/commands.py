@@ -84,25 +84,31 @@ def cmd_evaluate_generate(args) -> int:
 
 
 def cmd_export(args) -> int:
+    version = args.version or "1.0.0"
     if args.model == "text":
         from model_export.text.export import export_text_encoder
 
-        entry = export_text_encoder(args.model_dir, args.version)
+        entry = export_text_encoder(args.model_dir, version)
         print(f"exported {entry['name']} {entry['version']}: {entry['metrics']}")
         return 0
     if args.model == "reader":
         from model_export.reader.export import export_reader
 
-        entry = export_reader((args.ckpt or "runs/reader/ckpt.pt").split(","), args.model_dir, args.version,
+        entry = export_reader((args.ckpt or "runs/reader/ckpt.pt").split(","), args.model_dir, version,
                               keep_installed=args.keep_installed)
         validation = ", ".join(f"{m['validation'].get('coarse_all_four', float('nan')):.3f}" for m in entry["training"])
         print(f"exported {entry['name']} {entry['version']} ({entry['members']} member(s), {entry['parameters']:,} parameters): "
               f"parity torch vs onnx {entry['parity_max_abs']:.2e}; validation all four of each member {validation}")
         return 0
     if args.model == "diffusion":
-        from model_export.diffusion.export import export_diffusion
+        from model_export.diffusion.export import export_diffusion, split_installed
 
-        entry = export_diffusion(args.ckpt or "runs/dit_cond/ckpt.pt", args.model_dir, args.version)
+        if args.split_installed:
+            entry = split_installed(args.model_dir, args.version)  # None keeps the installed version
+            print(f"split {entry['name']} {entry['version']} into context and step graphs: sampler parity whole vs split "
+                  f"{entry['split_parity_max_abs']:.2e}; GFLOP context {entry['flops']['context'] / 1e9:.3f}, step {entry['flops']['step'] / 1e9:.3f}")
+            return 0
+        entry = export_diffusion(args.ckpt or "runs/dit_cond/ckpt.pt", args.model_dir, version)
         print(f"exported {entry['name']} {entry['version']} (conditions {','.join(entry['conditions'])}): "
               f"sampler parity torch vs onnx {entry['parity_max_abs']:.2e}")
         return 0
@@ -111,7 +117,7 @@ def cmd_export(args) -> int:
     if args.requantize:
         entry = requantize(args.model_dir)
     else:
-        entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, args.version)
+        entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, version)
     print(f"exported {entry['name']} {entry['version']}: latent {entry['latent_shape']}, files "
           + ", ".join(f"{role} {item['path']} ({item['sha256'][:12]})" for role, item in entry["files"].items()))
     return 0
@@ -188,9 +194,11 @@ def register(commands) -> None:
     p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt or runs/reader/ckpt.pt; "
                                                "reader: several, comma-separated, export as one ensemble)")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
-    p.add_argument("--version", default="1.0.0")
+    p.add_argument("--version", default=None, help="the exported version (default 1.0.0; --split-installed: the installed one)")
     p.add_argument("--requantize", action="store_true",
                    help="ae: quantize the installed float encoder and decoder to int8 again, without a checkpoint")
+    p.add_argument("--split-installed", action="store_true",
+                   help="diffusion: split the installed whole-graph denoiser into its context and step graphs, without a checkpoint")
     p.add_argument("--keep-installed", action="store_true",
                    help="reader: the installed reader's members (an ensemble) join the new ones in one file")
     p.set_defaults(run=cmd_export)

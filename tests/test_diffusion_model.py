@@ -5,7 +5,7 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from model_export.diffusion.model import DiT_Tiny, PatternDiT, count_flops_per_step, normalized_residual  # noqa: E402
+from model_export.diffusion.model import DiT_Tiny, PatternDiT, count_flops, normalized_residual  # noqa: E402
 from service.inference.scheduler import DDIMScheduler, cosine_alphas_cumprod, v_target  # noqa: E402
 
 
@@ -81,25 +81,65 @@ def test_step_two_trains_only_the_new_modules_and_the_attention_output_layers():
     assert out.shape == (2, 39, 48)
 
 
-def test_the_flop_count_grows_with_the_conditions():
+def test_the_conditions_add_to_the_context_flops_not_to_each_step():
     cfg = DiT_Tiny()
-    text_only = count_flops_per_step(cfg)
+    text_only = count_flops(cfg)
     cfg.with_conditions = True
-    assert count_flops_per_step(cfg) > text_only > 0
+    with_conditions = count_flops(cfg)
+    assert with_conditions["context"] > text_only["context"] > 0
+    assert with_conditions["step"] == text_only["step"] > 0
 
 
 @pytest.mark.parametrize("conditions", [False, True])
 def test_torch_and_onnx_sample_the_same_latent(tmp_path, conditions):
     pytest.importorskip("onnx")
-    from model_export.diffusion.export import export_denoiser, sampler_parity
+    from model_export.diffusion.export import export_split_denoiser, sampler_parity
 
     model = PatternDiT(DiT_Tiny())
     if conditions:
         model.add_conditions()
     model = randomized(model)
-    path = tmp_path / "dit.onnx"
-    names = export_denoiser(model, path)
-    assert sampler_parity(model, path, names, steps=6) < 1e-3
+    names = export_split_denoiser(model, tmp_path)
+    assert sampler_parity(model, tmp_path, names, steps=6) < 1e-3
+
+
+@pytest.mark.parametrize("conditions", [False, True])
+def test_the_split_graphs_compute_what_the_whole_graph_did(tmp_path, conditions):
+    onnx = pytest.importorskip("onnx")
+    from model_export.diffusion.export import CONTEXT_FILE, DENOISER_FILE, export_denoiser, split_parity
+    from model_export.diffusion.split import split_denoiser
+    from service.inference.pipeline import DenoiserSessions
+
+    model = PatternDiT(DiT_Tiny())
+    if conditions:
+        model.add_conditions()
+    model = randomized(model)
+    export_denoiser(model, tmp_path / "whole.onnx")
+    io = split_denoiser(tmp_path / "whole.onnx", tmp_path / CONTEXT_FILE, tmp_path / DENOISER_FILE)
+    assert io["step_inputs"][:2] == ["latent", "timestep"] and io["step_outputs"] == ["v"]
+    assert not {"latent", "timestep"} & set(io["context_inputs"])
+    step_ops = {node.op_type for node in onnx.load(str(tmp_path / DENOISER_FILE)).graph.node}
+    assert "Conv" not in step_ops  # the sketch CNN runs once per request, in the context graph
+    assert not {"text_features", "sketch", "body"} & set(io["step_inputs"])  # every condition is read through the context
+    whole = DenoiserSessions(tmp_path / "whole.onnx")
+    split = DenoiserSessions(tmp_path / DENOISER_FILE, tmp_path / CONTEXT_FILE)
+    assert split.token_shape == whole.token_shape == (39, 48)
+    assert split_parity(whole, split, conditions, steps=4) < 1e-6
+
+
+def test_a_graph_whose_output_ignores_the_latent_is_not_split(tmp_path):
+    onnx = pytest.importorskip("onnx")
+    from onnx import TensorProto, helper
+
+    from model_export.diffusion.split import split_denoiser
+
+    graph = helper.make_graph(
+        [helper.make_node("Identity", ["text_features"], ["v"])], "no_step",
+        [helper.make_tensor_value_info(name, TensorProto.FLOAT, [1, 3]) for name in ("latent", "timestep", "text_features")],
+        [helper.make_tensor_value_info("v", TensorProto.FLOAT, [1, 3])])
+    onnx.save(helper.make_model(graph), str(tmp_path / "whole.onnx"))
+    with pytest.raises(ValueError, match="does not depend on"):
+        split_denoiser(tmp_path / "whole.onnx", tmp_path / "c.onnx", tmp_path / "s.onnx")
 
 
 def test_the_slot_tokens_are_as_wide_as_the_autoencoder_makes_them():
@@ -110,4 +150,4 @@ def test_the_slot_tokens_are_as_wide_as_the_autoencoder_makes_them():
     with torch.no_grad():
         out = model(torch.randn(2, 39, 96), t, text, mask)
     assert out.shape == (2, 39, 96)
-    assert count_flops_per_step(cfg) > count_flops_per_step(DiT_Tiny())
+    assert count_flops(cfg)["step"] > count_flops(DiT_Tiny())["step"]

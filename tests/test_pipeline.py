@@ -124,3 +124,20 @@ def test_the_generator_refuses_an_autoencoder_of_another_latent_space(generators
 
     with pytest.raises(ModelUnavailable, match=r"slot tokens \[39, 48\], which do not hold the latent \[624, 6\]"):
         check_latent_space(generator.denoiser, WiderLatent)
+
+
+def test_the_installed_denoiser_reads_its_conditions_once_per_request(generators):
+    """The installed export is split: the step graph, called at every sampler step, takes no condition input
+    itself, only what the context graph made of them; and the prepared tensors give the same v at each call."""
+    denoiser = generators[1].denoiser
+    assert denoiser.context is not None and set(denoiser.entry["files"]) == {"context", "denoiser"}
+    assert not {"text_features", "text_mask", "sketch", "sketch_present", "body"} & set(denoiser.step_inputs)
+    assert denoiser.entry["flops"]["context"] > 0 and denoiser.entry["flops"]["step"] > 0
+    conditional, unconditional = generators[1].condition_feeds(GenerationRequest(prompt="a knee-length skirt"))
+    feeds = {k: np.concatenate([conditional[k], unconditional[k]]) for k in conditional}
+    prepared = denoiser.prepare(feeds)
+    x = np.random.default_rng(0).standard_normal((2, *denoiser.token_shape)).astype(np.float32)
+    t = np.array([500, 500])
+    first, again = denoiser(x, t, prepared), denoiser(x, t, prepared)
+    np.testing.assert_array_equal(first, again)
+    assert np.abs(first[0] - first[1]).max() > 1e-3  # the prompt and the empty prompt still differ

@@ -1,25 +1,31 @@
-"""Export of a trained DiT checkpoint to ONNX (`service/models/dit_denoiser.onnx`) with its manifest entry.
+"""Export of a trained DiT checkpoint to ONNX with its manifest entry.
 
-The denoiser is one call: (latent, timestep, text_features, text_mask[, sketch, sketch_present, body]) -> v.
-The parity check samples the same seed with the torch model and with the ONNX session through the one numpy
-sampler (`service.inference.pipeline.guided_sample`) and compares the final latents.
+The denoiser is exported as one graph: (latent, timestep, text_features, text_mask[, sketch, sketch_present,
+body]) -> v, then split (`split.py`) into the per-request context graph (`dit_context.onnx`) and the per-step
+graph (`dit_denoiser.onnx`) that the service runs. The parity check samples the same seed with the torch model
+and with the two ONNX sessions through the one numpy sampler (`service.inference.pipeline.guided_sample`) and
+compares the final latents.
 """
 
 from __future__ import annotations
 
 import datetime
+import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from model_export.diffusion.model import DiTConfig, PatternDiT, count_flops_per_step
+from model_export.diffusion.model import DiTConfig, PatternDiT, count_flops
+from model_export.diffusion.split import split_denoiser
 from service.conditions.sketch import SKETCH_SIZE
-from service.inference.models import MODEL_DIR, sha256_of, set_model_entry
-from service.inference.pipeline import DIFFUSION, guided_sample, initial_noise
+from service.inference.models import MODEL_DIR, model_entry, sha256_of, set_model_entry
+from service.inference.pipeline import DIFFUSION, DenoiserSessions, guided_sample, initial_noise
 from service.pattern.representation import NUM_SLOTS
 
-DENOISER_FILE = "dit_denoiser.onnx"
+DENOISER_FILE = "dit_denoiser.onnx"  # the per-step graph
+CONTEXT_FILE = "dit_context.onnx"  # the per-request graph of the conditions
 TEXT_INPUTS = ["latent", "timestep", "text_features", "text_mask"]
 CONDITION_INPUTS = ["sketch", "sketch_present", "body"]
 
@@ -40,6 +46,7 @@ def example_inputs(model: PatternDiT, batch: int = 2, tokens: int = 12) -> tuple
 
 
 def export_denoiser(model: PatternDiT, path: str | Path) -> list[str]:
+    """The whole denoiser as one ONNX graph at `path`; returns its input names."""
     names = TEXT_INPUTS + (CONDITION_INPUTS if model.cfg.with_conditions else [])
     dynamic = {name: {0: "batch"} for name in names + ["v"]}
     dynamic["text_features"][1] = "tokens"
@@ -50,11 +57,23 @@ def export_denoiser(model: PatternDiT, path: str | Path) -> list[str]:
     return names
 
 
+def export_split_denoiser(model: PatternDiT, model_dir: str | Path) -> list[str]:
+    """The context and step graphs into `model_dir` (CONTEXT_FILE, DENOISER_FILE); returns the whole graph's inputs."""
+    with tempfile.TemporaryDirectory() as tmp:
+        whole = Path(tmp) / "dit_whole.onnx"
+        names = export_denoiser(model, whole)
+        split_denoiser(whole, Path(model_dir) / CONTEXT_FILE, Path(model_dir) / DENOISER_FILE)
+    return names
+
+
 class TorchDenoiser:
-    """The torch model behind the sampler's `denoiser(x, t, feeds)` interface (the parity reference)."""
+    """The torch model behind the sampler's `prepare(feeds)` / `denoiser(x, t, prepared)` interface (the parity reference)."""
 
     def __init__(self, model: PatternDiT, names: list[str]):
         self.model, self.names = model, names
+
+    def prepare(self, feeds: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return feeds  # the whole model takes the conditions at every call
 
     @torch.no_grad()
     def __call__(self, x: np.ndarray, t: np.ndarray, feeds: dict[str, np.ndarray]) -> np.ndarray:
@@ -62,21 +81,11 @@ class TorchDenoiser:
         return self.model(*args).numpy()
 
 
-class OnnxDenoiser:
-    def __init__(self, path: str | Path):
-        import onnxruntime as ort
-
-        self.session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
-
-    def __call__(self, x: np.ndarray, t: np.ndarray, feeds: dict[str, np.ndarray]) -> np.ndarray:
-        return self.session.run(None, {"latent": x, "timestep": t, **feeds})[0]
-
-
-def parity_feeds(model: PatternDiT, seed: int = 0) -> tuple[dict, dict]:
+def parity_feeds(with_conditions: bool, seed: int = 0) -> tuple[dict, dict]:
     rng = np.random.default_rng(seed)
     conditional = {"text_features": rng.standard_normal((1, 9, 384)).astype(np.float32), "text_mask": np.array([[True] * 7 + [False] * 2])}
     unconditional = {"text_features": rng.standard_normal((1, 9, 384)).astype(np.float32), "text_mask": np.array([[True] * 2 + [False] * 7])}
-    if model.cfg.with_conditions:
+    if with_conditions:
         sketch = (rng.random((1, 2, SKETCH_SIZE, SKETCH_SIZE)) > 0.9).astype(np.float32)
         body = rng.standard_normal((1, 26)).astype(np.float32)
         conditional.update(sketch=sketch, sketch_present=np.ones(1, np.float32), body=body)
@@ -84,21 +93,55 @@ def parity_feeds(model: PatternDiT, seed: int = 0) -> tuple[dict, dict]:
     return conditional, unconditional
 
 
-def sampler_parity(model: PatternDiT, onnx_path: str | Path, names: list[str], steps: int = 12, guidance: float = 3.0) -> float:
-    """Max |torch - onnx| of the sampled latent (scaled units) for one seed, through the numpy sampler."""
-    conditional, unconditional = parity_feeds(model)
+def sampler_parity(model: PatternDiT, model_dir: str | Path, names: list[str], steps: int = 12, guidance: float = 3.0) -> float:
+    """Max |torch - onnx| of the sampled latent (scaled units) for one seed, through the numpy sampler; the ONNX
+    side is the split pair in `model_dir`, as the service runs it."""
+    conditional, unconditional = parity_feeds(model.cfg.with_conditions)
     noise = initial_noise(7, 0, 0, (NUM_SLOTS, model.cfg.slot_values))[None]
+    onnx_sessions = DenoiserSessions(Path(model_dir) / DENOISER_FILE, Path(model_dir) / CONTEXT_FILE)
     a = guided_sample(TorchDenoiser(model, names), noise, conditional, unconditional, steps, guidance)
-    b = guided_sample(OnnxDenoiser(onnx_path), noise, conditional, unconditional, steps, guidance)
+    b = guided_sample(onnx_sessions, noise, conditional, unconditional, steps, guidance)
     return float(np.abs(a - b).max())
+
+
+def split_parity(whole: DenoiserSessions, split: DenoiserSessions, with_conditions: bool, steps: int = 12,
+                 guidance: float = 3.0) -> float:
+    """Max |whole - split| of the sampled latent for one seed: the split graphs must compute what the whole did."""
+    conditional, unconditional = parity_feeds(with_conditions)
+    noise = initial_noise(7, 0, 0, whole.token_shape)[None]
+    a = guided_sample(whole, noise, conditional, unconditional, steps, guidance)
+    b = guided_sample(split, noise, conditional, unconditional, steps, guidance)
+    return float(np.abs(a - b).max())
+
+
+def split_installed(model_dir: str | Path = MODEL_DIR, version: str | None = None) -> dict:
+    """An installed whole-graph denoiser (exports before session 14) split in place into its context and step
+    graphs, without a checkpoint: the weights and the arithmetic stay, the files and the sampler's cost change."""
+    model_dir = Path(model_dir)
+    entry = model_entry(DIFFUSION, model_dir)
+    if "context" in entry["files"]:
+        raise ValueError(f"{DIFFUSION} {entry['version']} in {model_dir} is split already")
+    cfg = DiTConfig(**entry["model_config"])
+    with tempfile.TemporaryDirectory() as tmp:
+        whole_path = Path(tmp) / "dit_whole.onnx"
+        shutil.copyfile(model_dir / entry["files"]["denoiser"]["path"], whole_path)
+        split_denoiser(whole_path, model_dir / CONTEXT_FILE, model_dir / DENOISER_FILE)
+        parity = split_parity(DenoiserSessions(whole_path), DenoiserSessions(model_dir / DENOISER_FILE, model_dir / CONTEXT_FILE),
+                              cfg.with_conditions)
+    entry = {**entry, "version": version or entry["version"], "split": datetime.date.today().isoformat(),
+             "files": {role: {"path": name, "sha256": sha256_of(model_dir / name)}
+                       for role, name in (("context", CONTEXT_FILE), ("denoiser", DENOISER_FILE))},
+             "flops": count_flops(cfg), "split_parity_max_abs": parity}
+    entry.pop("flops_per_call", None)
+    set_model_entry(DIFFUSION, entry, model_dir)
+    return entry
 
 
 def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", metrics: dict | None = None) -> dict:
     model, ckpt = load_checkpoint(ckpt_path)
     torch.backends.mha.set_fastpath_enabled(False)
-    path = Path(model_dir) / DENOISER_FILE
-    names = export_denoiser(model, path)
-    parity = sampler_parity(model, path, names)
+    names = export_split_denoiser(model, model_dir)
+    parity = sampler_parity(model, model_dir, names)
     cfg = ckpt["config"]
     latent_space = ckpt.get("latent_space")
     if latent_space is None:  # checkpoints before session 9 did not record it: all were trained on the 1.x encoder
@@ -109,7 +152,8 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
         "name": DIFFUSION,
         "version": version,
         "exported": datetime.date.today().isoformat(),
-        "files": {"denoiser": {"path": DENOISER_FILE, "sha256": sha256_of(path)}},
+        "files": {role: {"path": name, "sha256": sha256_of(Path(model_dir) / name)}
+                  for role, name in (("context", CONTEXT_FILE), ("denoiser", DENOISER_FILE))},
         "conditions": ["text"] + (["sketch", "body"] if model.cfg.with_conditions else []),
         "prediction": "v",
         "schedule": "cosine, 1000 steps; DDIM trailing",
@@ -117,7 +161,7 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
         "latent_space": latent_space,
         "clip_x0": 1.0,
         "model_config": model.cfg.to_dict(),
-        "flops_per_call": count_flops_per_step(model.cfg),
+        "flops": count_flops(model.cfg),
         "training": {
             "step": cfg["step"], "steps": ckpt["step"], "dataset_dir": cfg["dataset_dir"],
             "train_patterns": len(ckpt["train_ids"]), "batch_size": cfg["batch_size"],

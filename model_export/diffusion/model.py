@@ -282,20 +282,23 @@ class PatternDiT(nn.Module):
         return self.final(modulate(self.final_norm(h), shift, scale))  # (B, 39, S)
 
 
-def count_flops_per_step(cfg: DiTConfig, text_tokens: int = 32) -> int:
-    """Multiply-adds x 2 of one denoiser call for one pattern (matmuls and attention; norms ignored)."""
+def count_flops(cfg: DiTConfig, text_tokens: int = 32) -> dict[str, int]:
+    """Multiply-adds x 2 for one pattern (matmuls and attention; norms ignored), split as the export splits the
+    graph: `context`, what depends on the conditions alone (once per request: the text projection, every block's
+    cross-attention keys and values, the sketch-body fusion), and `step`, each denoiser call's."""
     d, n, L = cfg.width, NUM_SLOTS, text_tokens
     hidden = int(d * cfg.mlp_ratio)
     per_block = n * (3 * d * d + d * d)  # self-attention q, kv, proj
     per_block += 2 * n * n * d  # scores and weighted sum
-    per_block += n * 2 * d * d + L * 2 * d * d + 2 * n * L * d  # cross-attention q+proj, kv of text, attention
+    per_block += n * 2 * d * d + 2 * n * L * d  # cross-attention q+proj, attention over the text
     per_block += n * 2 * d * hidden  # MLP
-    total = cfg.depth * per_block + n * cfg.slot_values * d * 2 + L * (TEXT_WIDTH * d + d * d) + d * 6 * d
+    step = cfg.depth * per_block + n * cfg.slot_values * d * 2 + d * 6 * d
+    context = L * (TEXT_WIDTH * d + d * d) + cfg.depth * L * 2 * d * d  # text projection, keys and values
     if cfg.with_conditions:
         tokens = SKETCH_VIEWS * (SKETCH_SIZE // 16) ** 2 + 1
         c = cfg.sketch_channels
         s = SKETCH_SIZE
         cnn = SKETCH_VIEWS * ((s // 4) ** 2 * 16 * c + (s // 8) ** 2 * 4 * c * 2 * c + (s // 16) ** 2 * 4 * 2 * c * d)
         fusion = cfg.fusion_depth * (tokens * (4 * d * d + 4 * d * d) + 2 * tokens * tokens * d)
-        total += cnn + fusion + n * 4 * d * d + 2 * n * tokens * d
-    return 2 * total
+        context += cnn + fusion + n * 4 * d * d + 2 * n * tokens * d
+    return {"context": 2 * context, "step": 2 * step}

@@ -76,31 +76,61 @@ class GenerationFailed(RuntimeError):
     """No valid pattern came out of the allowed attempts (never returned as a broken pattern)."""
 
 
-class DenoiserRuntime:
-    """onnxruntime session of the committed DiT denoiser: (x_t, t, text, [sketch, body]) -> v."""
+class DenoiserSessions:
+    """The denoiser's onnxruntime sessions behind the sampler's interface: `prepare(feeds)` once per batch of
+    conditions, then `__call__(x, t, prepared)` at every step.
 
-    def __init__(self, model_dir, threads: int | None = None):
+    An export holds two graphs (`model_export.diffusion.split`): the context graph computes, once per request,
+    everything that depends on the conditions alone (the sketch-body fusion, the text's cross-attention keys and
+    values, the attention mask); the step graph takes those tensors by name with the latent and the timestep. A
+    single whole graph (no context file) is run as it is, with the conditions at every step.
+    """
+
+    def __init__(self, step_path: str | Path, context_path: str | Path | None = None, threads: int | None = None):
         import onnxruntime as ort
 
-        from .models import model_entry, session_options
+        from .models import session_options
+
+        def session(path):
+            return ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
+
+        self.step = session(step_path)
+        self.context = None if context_path is None else session(context_path)
+        self.step_inputs = [i.name for i in self.step.get_inputs()]
+        self.token_shape = tuple(self.step.get_inputs()[0].shape[1:])  # (39, S): slots x values per slot
+        if self.context is not None:
+            self.context_inputs = [i.name for i in self.context.get_inputs()]
+            self.context_outputs = [o.name for o in self.context.get_outputs()]
+
+    def prepare(self, feeds: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The condition inputs of a batch -> what the step graph reads besides the latent and the timestep."""
+        prepared = {k: v for k, v in feeds.items() if k in self.step_inputs}
+        if self.context is not None:
+            outputs = self.context.run(self.context_outputs, {k: feeds[k] for k in self.context_inputs})
+            prepared.update(zip(self.context_outputs, outputs))
+        return prepared
+
+    def __call__(self, x: np.ndarray, t: np.ndarray, prepared: dict[str, np.ndarray]) -> np.ndarray:
+        """x (B, 39, S), t (B,) -> v (B, 39, S); `prepared` from `prepare` over the same batch."""
+        return self.step.run(None, {"latent": x.astype(np.float32), "timestep": t.astype(np.int64), **prepared})[0]
+
+
+class DenoiserRuntime(DenoiserSessions):
+    """The committed DiT denoiser (x_t, t, text, [sketch, body]) -> v, with its manifest entry."""
+
+    def __init__(self, model_dir, threads: int | None = None):
+        from .models import model_entry
 
         self.entry = model_entry(DIFFUSION, model_dir)
-        self.session = ort.InferenceSession(
-            str(Path(model_dir) / self.entry["files"]["denoiser"]["path"]), session_options(threads), providers=["CPUExecutionProvider"]
-        )
-        self.inputs = {i.name for i in self.session.get_inputs()}
+        files = self.entry["files"]
+        context = files.get("context")
+        super().__init__(Path(model_dir) / files["denoiser"]["path"],
+                         None if context is None else Path(model_dir) / context["path"], threads)
         self.conditions = list(self.entry["conditions"])  # e.g. ["text"] or ["text", "sketch", "body"]
         self.latent_scale = float(self.entry["latent_scale"])
         self.clip_x0 = float(self.entry.get("clip_x0", 1.0)) / self.latent_scale
-        self.token_shape = tuple(self.session.get_inputs()[0].shape[1:])  # (39, S): slots x values per slot
         # The auto-encoder whose codes the denoiser learned (exports before session 9 did not record it).
         self.latent_space = self.entry.get("latent_space")
-
-    def __call__(self, x: np.ndarray, t: np.ndarray, feeds: dict[str, np.ndarray]) -> np.ndarray:
-        """x (B, 39, S), t (B,) -> v (B, 39, S); `feeds` holds the condition inputs for the batch."""
-        feed = {"latent": x.astype(np.float32), "timestep": t.astype(np.int64)}
-        feed.update({k: v for k, v in feeds.items() if k in self.inputs})
-        return self.session.run(None, feed)[0]
 
 
 def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
@@ -137,16 +167,17 @@ def guided_sample(
     """DDIM with classifier-free guidance, conditional and unconditional passes batched in one call.
 
     noise (B, 39, S); condition dicts hold arrays of batch B. Returns x_0 (B, 39, S) in scaled latent units.
-    `denoiser(x, t, feeds) -> v` is the ONNX session here and the torch model in the parity test.
+    `denoiser` is the ONNX sessions here (`DenoiserSessions`) and the torch model in the parity test: its
+    `prepare(feeds)` runs once, on the conditions of both passes, and `denoiser(x, t, prepared) -> v` every step.
     """
     from .scheduler import DDIMScheduler
 
     scheduler = DDIMScheduler(steps, clip_x0=clip_x0)
     b = noise.shape[0]
-    feeds = {k: np.concatenate([conditional[k], unconditional[k]]) for k in conditional}  # (2B, ...)
+    prepared = denoiser.prepare({k: np.concatenate([conditional[k], unconditional[k]]) for k in conditional})  # (2B, ...)
     x = noise.astype(np.float64)
     for index, t in enumerate(scheduler.timesteps):
-        v = denoiser(np.concatenate([x, x]).astype(np.float32), np.full(2 * b, t, dtype=np.int64), feeds).astype(np.float64)
+        v = denoiser(np.concatenate([x, x]).astype(np.float32), np.full(2 * b, t, dtype=np.int64), prepared).astype(np.float64)
         v = v[b:] + guidance * (v[:b] - v[b:])  # (B, 39, S)
         x = scheduler.step(v, index, x)
     return x
