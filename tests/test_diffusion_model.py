@@ -106,7 +106,7 @@ def test_torch_and_onnx_sample_the_same_latent(tmp_path, conditions):
 @pytest.mark.parametrize("conditions", [False, True])
 def test_the_split_graphs_compute_what_the_whole_graph_did(tmp_path, conditions):
     onnx = pytest.importorskip("onnx")
-    from model_export.diffusion.export import CONTEXT_FILE, DENOISER_FILE, export_denoiser, split_parity
+    from model_export.diffusion.export import CONTEXT_FILE, DENOISER_FILE, export_denoiser, sampling_gap
     from model_export.diffusion.split import split_denoiser
     from service.inference.pipeline import DenoiserSessions
 
@@ -124,7 +124,7 @@ def test_the_split_graphs_compute_what_the_whole_graph_did(tmp_path, conditions)
     whole = DenoiserSessions(tmp_path / "whole.onnx")
     split = DenoiserSessions(tmp_path / DENOISER_FILE, tmp_path / CONTEXT_FILE)
     assert split.token_shape == whole.token_shape == (39, 48)
-    assert split_parity(whole, split, conditions, steps=4) < 1e-6
+    assert sampling_gap(whole, split, conditions, whole.token_shape, steps=4) < 1e-6
 
 
 def test_a_graph_whose_output_ignores_the_latent_is_not_split(tmp_path):
@@ -151,3 +151,21 @@ def test_the_slot_tokens_are_as_wide_as_the_autoencoder_makes_them():
         out = model(torch.randn(2, 39, 96), t, text, mask)
     assert out.shape == (2, 39, 96)
     assert count_flops(cfg)["step"] > count_flops(DiT_Tiny())["step"]
+
+
+def test_an_installed_whole_graph_is_split_in_place_once(tmp_path):
+    pytest.importorskip("onnx")
+    from model_export.diffusion.export import DENOISER_FILE, export_denoiser, split_installed
+    from service.inference.models import model_entry, set_model_entry, sha256_of
+    from service.inference.pipeline import DIFFUSION
+
+    model = randomized(PatternDiT(DiT_Tiny()))
+    export_denoiser(model, tmp_path / DENOISER_FILE)
+    set_model_entry(DIFFUSION, {"name": DIFFUSION, "version": "1.0.0", "model_config": model.cfg.to_dict(), "flops_per_call": 1,
+                                "files": {"denoiser": {"path": DENOISER_FILE, "sha256": sha256_of(tmp_path / DENOISER_FILE)}}}, tmp_path)
+    entry = split_installed(tmp_path, "1.0.1")
+    assert entry["version"] == "1.0.1" and entry["split_parity_max_abs"] < 1e-6
+    assert set(entry["files"]) == {"context", "denoiser"} and "flops_per_call" not in entry
+    assert model_entry(DIFFUSION, tmp_path) == entry  # written, and every file matches its sha256
+    with pytest.raises(ValueError, match="split already"):
+        split_installed(tmp_path)

@@ -93,25 +93,22 @@ def parity_feeds(with_conditions: bool, seed: int = 0) -> tuple[dict, dict]:
     return conditional, unconditional
 
 
-def sampler_parity(model: PatternDiT, model_dir: str | Path, names: list[str], steps: int = 12, guidance: float = 3.0) -> float:
-    """Max |torch - onnx| of the sampled latent (scaled units) for one seed, through the numpy sampler; the ONNX
-    side is the split pair in `model_dir`, as the service runs it."""
-    conditional, unconditional = parity_feeds(model.cfg.with_conditions)
-    noise = initial_noise(7, 0, 0, (NUM_SLOTS, model.cfg.slot_values))[None]
-    onnx_sessions = DenoiserSessions(Path(model_dir) / DENOISER_FILE, Path(model_dir) / CONTEXT_FILE)
-    a = guided_sample(TorchDenoiser(model, names), noise, conditional, unconditional, steps, guidance)
-    b = guided_sample(onnx_sessions, noise, conditional, unconditional, steps, guidance)
-    return float(np.abs(a - b).max())
-
-
-def split_parity(whole: DenoiserSessions, split: DenoiserSessions, with_conditions: bool, steps: int = 12,
+def sampling_gap(reference, candidate, with_conditions: bool, token_shape: tuple[int, int], steps: int = 12,
                  guidance: float = 3.0) -> float:
-    """Max |whole - split| of the sampled latent for one seed: the split graphs must compute what the whole did."""
+    """Max |reference - candidate| of the latent (scaled units) that the numpy sampler draws for one seed with
+    each of two denoisers (torch or ONNX, whole or split graphs)."""
     conditional, unconditional = parity_feeds(with_conditions)
-    noise = initial_noise(7, 0, 0, whole.token_shape)[None]
-    a = guided_sample(whole, noise, conditional, unconditional, steps, guidance)
-    b = guided_sample(split, noise, conditional, unconditional, steps, guidance)
+    noise = initial_noise(7, 0, 0, token_shape)[None]
+    a = guided_sample(reference, noise, conditional, unconditional, steps, guidance)
+    b = guided_sample(candidate, noise, conditional, unconditional, steps, guidance)
     return float(np.abs(a - b).max())
+
+
+def sampler_parity(model: PatternDiT, model_dir: str | Path, names: list[str], steps: int = 12) -> float:
+    """torch against the split ONNX pair in `model_dir`, as the service runs it."""
+    onnx_sessions = DenoiserSessions(Path(model_dir) / DENOISER_FILE, Path(model_dir) / CONTEXT_FILE)
+    return sampling_gap(TorchDenoiser(model, names), onnx_sessions, model.cfg.with_conditions,
+                        (NUM_SLOTS, model.cfg.slot_values), steps)
 
 
 def split_installed(model_dir: str | Path = MODEL_DIR, version: str | None = None) -> dict:
@@ -126,8 +123,9 @@ def split_installed(model_dir: str | Path = MODEL_DIR, version: str | None = Non
         whole_path = Path(tmp) / "dit_whole.onnx"
         shutil.copyfile(model_dir / entry["files"]["denoiser"]["path"], whole_path)
         split_denoiser(whole_path, model_dir / CONTEXT_FILE, model_dir / DENOISER_FILE)
-        parity = split_parity(DenoiserSessions(whole_path), DenoiserSessions(model_dir / DENOISER_FILE, model_dir / CONTEXT_FILE),
-                              cfg.with_conditions)
+        whole = DenoiserSessions(whole_path)
+        parity = sampling_gap(whole, DenoiserSessions(model_dir / DENOISER_FILE, model_dir / CONTEXT_FILE),
+                              cfg.with_conditions, whole.token_shape)
     entry = {**entry, "version": version or entry["version"], "split": datetime.date.today().isoformat(),
              "files": {role: {"path": name, "sha256": sha256_of(model_dir / name)}
                        for role, name in (("context", CONTEXT_FILE), ("denoiser", DENOISER_FILE))},
