@@ -80,10 +80,10 @@ class DenoiserSessions:
     """The denoiser's onnxruntime sessions behind the sampler's interface: `prepare(feeds)` once per batch of
     conditions, then `__call__(x, t, prepared)` at every step.
 
-    An export holds two graphs (`model_export.diffusion.split`): the context graph computes, once per request,
-    everything that depends on the conditions alone (the sketch-body fusion, the text's cross-attention keys and
-    values, the attention mask); the step graph takes those tensors by name with the latent and the timestep. A
-    single whole graph (no context file) is run as it is, with the conditions at every step.
+    An export holds two graphs, cut from the whole denoiser graph at export: the context graph computes, once per
+    request, everything that depends on the conditions alone (the sketch-body fusion, the text's cross-attention
+    keys and values, the attention mask); the step graph takes those tensors by name with the latent and the
+    timestep. A single whole graph (no context file) is run as it is, with the conditions at every step.
     """
 
     def __init__(self, step_path: str | Path, context_path: str | Path | None = None, threads: int | None = None):
