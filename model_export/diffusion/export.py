@@ -66,6 +66,12 @@ def export_split_denoiser(model: PatternDiT, model_dir: str | Path) -> list[str]
     return names
 
 
+def split_files(model_dir: str | Path) -> dict:
+    """The manifest's `files` of a split export in `model_dir`: each graph's path and sha256."""
+    return {role: {"path": name, "sha256": sha256_of(Path(model_dir) / name)}
+            for role, name in (("context", CONTEXT_FILE), ("denoiser", DENOISER_FILE))}
+
+
 class TorchDenoiser:
     """The torch model behind the sampler's `prepare(feeds)` / `denoiser(x, t, prepared)` interface (the parity reference)."""
 
@@ -127,8 +133,7 @@ def split_installed(model_dir: str | Path = MODEL_DIR, version: str | None = Non
         parity = sampling_gap(whole, DenoiserSessions(model_dir / DENOISER_FILE, model_dir / CONTEXT_FILE),
                               cfg.with_conditions, whole.token_shape)
     entry = {**entry, "version": version or entry["version"], "split": datetime.date.today().isoformat(),
-             "files": {role: {"path": name, "sha256": sha256_of(model_dir / name)}
-                       for role, name in (("context", CONTEXT_FILE), ("denoiser", DENOISER_FILE))},
+             "files": split_files(model_dir),
              "flops": count_flops(cfg), "split_parity_max_abs": parity}
     entry.pop("flops_per_call", None)
     set_model_entry(DIFFUSION, entry, model_dir)
@@ -150,8 +155,7 @@ def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, v
         "name": DIFFUSION,
         "version": version,
         "exported": datetime.date.today().isoformat(),
-        "files": {role: {"path": name, "sha256": sha256_of(Path(model_dir) / name)}
-                  for role, name in (("context", CONTEXT_FILE), ("denoiser", DENOISER_FILE))},
+        "files": split_files(model_dir),
         "conditions": ["text"] + (["sketch", "body"] if model.cfg.with_conditions else []),
         "prediction": "v",
         "schedule": "cosine, 1000 steps; DDIM trailing",
