@@ -53,7 +53,7 @@ def cmd_dataset_reader(args) -> int:
 
 
 def cmd_evaluate_generate(args) -> int:
-    from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics
+    from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics, record_generation_metrics
     from service.inference.pipeline import PatternGenerator
 
     conditions = tuple(c.strip() for c in args.conditions.split(",") if c.strip())
@@ -71,15 +71,8 @@ def cmd_evaluate_generate(args) -> int:
         with open(args.json, "w") as handle:
             json.dump(result, handle, indent=2)
     if args.update_manifest:
-        from service.inference.models import read_manifest, write_manifest
-        from service.inference.pipeline import DIFFUSION
-
-        manifest = read_manifest(args.model_dir)
-        metrics = manifest["models"][DIFFUSION].setdefault("metrics", {})
-        metrics[",".join(conditions) + (" (bare)" if args.bare else "")] = {**result["metrics"], "attributes": result["attributes"],
-                                         "attributes_design": result["attributes_design"], "split": args.split,
-                                         "data": str(args.data), "steps": args.steps, "guidance": args.guidance}
-        write_manifest(manifest, args.model_dir)
+        record_generation_metrics(args.model_dir, conditions, result, split=args.split, data=args.data, steps=args.steps,
+                                  guidance=args.guidance, bare=args.bare)
     return 0
 
 

@@ -23,3 +23,22 @@ def test_a_prompt_is_held_to_what_it_states_and_not_to_the_rest_of_the_design():
 
 def test_without_a_prompt_the_design_is_what_was_asked():
     assert asked_attributes(GenerationRequest(prompt=None), DESIGN) is DESIGN
+
+
+def test_an_evaluation_is_recorded_under_its_conditions_and_keeps_the_others(tmp_path):
+    import shutil
+
+    from model_export.diffusion.evaluate import record_generation_metrics
+    from service.inference.models import MODEL_DIR, read_manifest
+    from service.inference.pipeline import DIFFUSION
+
+    shutil.copy(MODEL_DIR / "manifest.json", tmp_path / "manifest.json")
+    before = read_manifest(tmp_path)["models"][DIFFUSION].get("metrics", {})
+    result = {"metrics": {"panel_acc": 0.5, "failure_rate": 0.0}, "attributes": {"hood": 1.0}, "attributes_design": {"hood": 0.5}}
+    record_generation_metrics(tmp_path, ("text", "body"), result, split="validation", data="somewhere", steps=12, guidance=3.0,
+                              bare=True)
+    after = read_manifest(tmp_path)["models"][DIFFUSION]["metrics"]
+    assert after["text,body (bare)"] == {"panel_acc": 0.5, "failure_rate": 0.0, "attributes": {"hood": 1.0},
+                                         "attributes_design": {"hood": 0.5}, "split": "validation", "data": "somewhere",
+                                         "steps": 12, "guidance": 3.0}
+    assert {k: v for k, v in after.items() if k != "text,body (bare)"} == before

@@ -117,6 +117,22 @@ def _mean_agreement(agreement: dict[str, list[bool]]) -> float:
     return float(np.mean(values)) if values else 0.0
 
 
+def record_generation_metrics(model_dir, conditions: tuple[str, ...], result: dict, *, split: str, data: str, steps: int,
+                              guidance: float, bare: bool = False) -> None:
+    """Write one evaluation (`evaluate_generation`'s result, or its JSON file read back) into the manifest's
+    generator entry, keyed by its conditions: a candidate evaluated in its own folder is recorded when it ships
+    without being evaluated again (the evaluation is seeded, so a rerun would give the same figures)."""
+    from service.inference.models import read_manifest, write_manifest
+    from service.inference.pipeline import DIFFUSION
+
+    manifest = read_manifest(model_dir)
+    metrics = manifest["models"][DIFFUSION].setdefault("metrics", {})
+    metrics[",".join(conditions) + (" (bare)" if bare else "")] = {
+        **result["metrics"], "attributes": result["attributes"], "attributes_design": result["attributes_design"],
+        "split": split, "data": str(data), "steps": steps, "guidance": guidance}
+    write_manifest(manifest, model_dir)
+
+
 def format_generation_metrics(metrics: dict, attributes: dict) -> str:
     m = metrics
     text = (
