@@ -1,12 +1,14 @@
 """The generation pipeline on the committed models: redraws of the wrong garment, and sketches read into prompts."""
 
 import json
+import re
 
 import numpy as np
 import pytest
 
 from service.conditions.attributes import contradictions, pattern_attributes
 from service.conditions.captions import prompt_attributes
+from service.inference import pipeline as pipeline_module
 from service.inference.models import MODEL_DIR, ModelUnavailable
 from service.inference.pipeline import GenerationRequest, PatternGenerator
 from service.pattern.spec import parse_specification, specification_to_dict
@@ -81,11 +83,12 @@ def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypat
         return original(feeds, request, indices, attempts, guidance)
 
     monkeypatch.setattr(checked, "_latents_for", spy)
-    # A skirt drawn, a hooded top asked for: every draw contradicts one of them, so all attempts run.
+    # Every draw is counted as not the garment asked for, so all attempts run whatever the installed generator draws.
+    monkeypatch.setattr(pipeline_module, "_contradiction_count", lambda requested, spec, lengths: 1)
     checked.generate(GenerationRequest(prompt="a hip-length shirt with long sleeves and a hood", sketch_front=sketch, seed=0, steps=4))
     assert [a for a, _ in seen] == list(range(len(seen))) and len(seen) > TEXT_ONLY_FROM_ATTEMPT
     assert all(present == (1.0 if attempt < TEXT_ONLY_FROM_ATTEMPT else 0.0) for attempt, present in seen)
-    assert len(seen) <= MAX_GENERATION_ATTEMPTS
+    assert len(seen) == MAX_GENERATION_ATTEMPTS
 
 
 def test_the_feeds_without_the_sketch_are_those_of_the_request_without_it(generators):
@@ -116,7 +119,8 @@ def test_the_generator_refuses_an_autoencoder_of_another_latent_space(generators
         name, version, latent_shape = "pattern-autoencoder", "9.9.9", generator.autoencoder.latent_shape
         entry = {"files": {**generator.autoencoder.entry["files"], "encoder_float": {"path": "x.onnx", "sha256": "0" * 64}}}
 
-    with pytest.raises(ModelUnavailable, match="trained on the codes of pattern-autoencoder 1.0.0, not of the installed 9.9.9"):
+    trained_on = generator.denoiser.latent_space["autoencoder_version"]  # the auto-encoder whose encoder made its codes
+    with pytest.raises(ModelUnavailable, match=f"trained on the codes of pattern-autoencoder {re.escape(trained_on)}, not of the installed 9.9.9"):
         check_latent_space(generator.denoiser, OtherEncoder)
 
     class WiderLatent(OtherEncoder):  # a latent the denoiser's slot tokens cannot hold
