@@ -961,6 +961,13 @@ components:
           minimum: 1
           title: Num Samples
           type: integer
+        grade:
+          default: true
+          description: 're-size each pattern to `body` by grading, as a pattern maker
+            grades a size, where the installed generator draws for the mean body;
+            false: its own draw'
+          title: Grade
+          type: boolean
         sketch:
           anyOf:
           - format: binary
@@ -1028,6 +1035,13 @@ components:
           minimum: 1
           title: Num Samples
           type: integer
+        grade:
+          default: true
+          description: 're-size each pattern to `body` by grading, as a pattern maker
+            grades a size, where the installed generator draws for the mean body;
+            false: its own draw'
+          title: Grade
+          type: boolean
         sketch:
           anyOf:
           - maxLength: 10485760

@@ -62,7 +62,8 @@ def cmd_evaluate_generate(args) -> int:
         print(f"--conditions takes a comma-separated subset of {','.join(CONDITIONS)}, not {args.conditions!r}")
         return 2
     samples = selected_samples(args)
-    generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare)
+    generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare,
+                                 grade_bodies=not args.bare)
     result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
     print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}"
           f"{'; bare denoiser' if args.bare else ''}): "
@@ -208,7 +209,7 @@ def register(commands) -> None:
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--json", help="also write the metrics and failures to this file")
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
-    p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader and the redraws")
+    p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
     p.set_defaults(run=cmd_evaluate)
 
     p = commands.add_parser("dataset", help="build the conditioned training set")

@@ -224,6 +224,17 @@ def test_sketches_reach_the_generator_preprocessed(client, stand_in):
     assert request.prompt is None and request.sketch_front.ndim == 2 and request.sketch_back.shape == request.sketch_front.shape
 
 
+def test_grading_is_on_unless_the_request_turns_it_off(client, stand_in):
+    body = {"waist": 90}
+    assert client.post("/generate", json={"prompt": "a skirt", "body": body, "seed": 1}).status_code == 200
+    assert stand_in.requests[-1].grade is True
+    assert client.post("/generate", json={"prompt": "a skirt", "body": body, "seed": 1, "grade": False}).status_code == 200
+    assert stand_in.requests[-1].grade is False
+    response = client.post("/generate", data={"prompt": "a skirt", "body": '{"waist": 90}', "grade": "false"})
+    assert response.status_code == 200 and stand_in.requests[-1].grade is False
+    assert "grade" in wheres(client.post("/generate", json={"prompt": "a skirt", "grade": "sometimes"}))
+
+
 def test_a_base64_data_url_sketch_is_accepted(client, stand_in):
     pytest.importorskip("service.conditions.sketch")
     sketch = "data:image/png;base64," + base64.b64encode(png_bytes()).decode()

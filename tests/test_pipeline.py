@@ -145,3 +145,31 @@ def test_the_installed_denoiser_reads_its_conditions_once_per_request(generators
     first, again = denoiser(x, t, prepared), denoiser(x, t, prepared)
     np.testing.assert_array_equal(first, again)
     assert np.abs(first[0] - first[1]).max() > 1e-3  # the prompt and the empty prompt still differ
+
+
+def test_patterns_are_graded_to_the_body_asked_for(generators):
+    from service.pattern.geometry import labelled_length
+
+    checked, _ = generators
+    if not checked.grades_bodies:
+        pytest.skip("the installed denoiser is not graded to the body (no body_grading in its manifest entry)")
+    prompt = "a knee-length pencil skirt with a straight waistband"
+    waists = {}
+    for waist in (65.0, 105.0):
+        for grade in (True, False):
+            spec = checked.generate(GenerationRequest(prompt=prompt, body={"waist": waist}, seed=0, steps=6, grade=grade))[0]
+            waists[waist, grade] = labelled_length(spec, "lower_interface")
+    # The denoiser draws much the same skirt for both bodies; grading scales each draw's waist to its body's.
+    graded_ratio = waists[105.0, True] / waists[65.0, True]
+    drawn_ratio = waists[105.0, False] / waists[65.0, False]
+    assert graded_ratio / drawn_ratio == pytest.approx(105.0 / 65.0, rel=0.03)
+
+
+def test_the_mean_body_given_is_no_grading_at_all(generators):
+    from service.conditions.body import complete_measurements
+
+    checked, _ = generators
+    request = dict(prompt="a circle skirt with a waistband", seed=3, steps=6)
+    given = checked.generate(GenerationRequest(body=complete_measurements({}), **request))[0]
+    drawn = checked.generate(GenerationRequest(body=complete_measurements({}), grade=False, **request))[0]
+    assert spec_bytes(given) == spec_bytes(drawn)

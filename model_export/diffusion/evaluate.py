@@ -17,7 +17,8 @@ from tqdm import tqdm
 
 from model_export.data import Sample
 from model_export.dataset import CAPTIONS_PER_SAMPLE, sample_body, sample_design, sample_rng
-from service.conditions.attributes import GarmentAttributes, attribute_agreement, design_attributes, pattern_attributes
+from service.conditions.attributes import BodyLengths, GarmentAttributes, attribute_agreement, design_attributes, pattern_attributes
+from service.conditions.body import complete_measurements
 from service.conditions.captions import caption_variants, prompt_attributes
 from service.conditions.sketch import StrokeStyle, draped_views, draw_outlines, preprocess_sketch
 from service.inference.pipeline import GenerationFailed, GenerationRequest, PatternGenerator
@@ -76,7 +77,8 @@ def evaluate_generation(
             failed.append(sample.sample_id)
             continue
         scores.add(sample.load_pattern(), generated, True, sample.sample_id)
-        found = pattern_attributes(generated, decoded=True)
+        # Read on the request's body, as the pipeline's redraw check does: lengths are classed against the body.
+        found = pattern_attributes(generated, BodyLengths.from_measurements(complete_measurements(request.body)), decoded=True)
         for name, same in attribute_agreement(found, asked_attributes(request, attributes)).items():
             agreement.setdefault(name, []).append(bool(same))
         for name, same in attribute_agreement(found, attributes).items():

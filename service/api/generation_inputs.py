@@ -59,6 +59,7 @@ class GenerationInputs:
     steps: int = 12
     guidance: float = 3.0
     num_samples: int = 1
+    grade: bool = True
 
 
 def _invalid(error: ValidationError) -> RequestValidationError:
@@ -163,4 +164,5 @@ async def generation_inputs(
         steps=options.steps,
         guidance=options.guidance,
         num_samples=options.num_samples,
+        grade=options.grade,
     )

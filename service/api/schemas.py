@@ -136,6 +136,8 @@ class GenerationOptions(BaseModel):
     guidance: float = Field(DEFAULT_GUIDANCE, ge=MIN_GUIDANCE, le=MAX_GUIDANCE, allow_inf_nan=False,
                             description="classifier-free guidance scale")
     num_samples: int = Field(1, ge=1, le=MAX_SAMPLES, description="patterns to generate")
+    grade: bool = Field(True, description="re-size each pattern to `body` by grading, as a pattern maker grades a size, "
+                                          "where the installed generator draws for the mean body; false: its own draw")
 
 
 # A base64 image stays under the body limit; the decoded file is checked by service.conditions.images.

@@ -34,6 +34,7 @@ class GenerationRequest:
     steps: int = DEFAULT_STEPS
     guidance: float = DEFAULT_GUIDANCE
     num_samples: int = 1
+    grade: bool = True  # re-size to `body` by grading where the denoiser does not follow the body (BODY_GRADING)
 
 
 class GenerationInputError(ValueError):
@@ -70,6 +71,12 @@ def attempt_guidance(guidance: float, attempt: int) -> float:
     that was not the garment asked for follows its conditions too weakly; stronger guidance follows them more
     (at the cost of variety, which a redraw no longer needs)."""
     return min(MAX_GUIDANCE, guidance * (1.0 + 0.5 * min(max(attempt - 1, 0), 2)))
+
+
+# A denoiser whose manifest entry says `"body_grading": "from_mean_body"` draws patterns for the mean body whatever
+# the body condition (measured: `benchmarks/body_response.py`, docs/results.md). Its draws are graded from the mean
+# body to the request's body (`service.pattern.grading`), the way a pattern maker grades a size to a customer's.
+BODY_GRADING = "from_mean_body"
 
 
 class GenerationFailed(RuntimeError):
@@ -196,9 +203,11 @@ class PatternGenerator:
     """Text / sketch / body -> valid GarmentCode patterns, through the committed ONNX models."""
 
     def __init__(self, model_dir=None, threads: int | None = None, autoencoder=None, read_sketches: bool = True,
-                 check_attributes: bool = True):
+                 check_attributes: bool = True, grade_bodies: bool = True):
         """read_sketches: a sketch without a prompt is read by the sketch reader (when installed) into a prompt;
-        check_attributes: a draw that contradicts the asked-for garment is redrawn. Both off: the bare model."""
+        check_attributes: a draw that contradicts the asked-for garment is redrawn; grade_bodies: draws of a
+        denoiser that draws for the mean body are graded to the request's body (BODY_GRADING). All off: the
+        bare model."""
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
         from .models import MODEL_DIR, ModelUnavailable
@@ -219,6 +228,7 @@ class PatternGenerator:
             except ModelUnavailable:
                 pass  # sketches then condition the denoiser alone
         self.check_attributes = check_attributes
+        self.grades_bodies = grade_bodies and self.denoiser.entry.get("body_grading") == BODY_GRADING
 
     def describe(self) -> list[dict]:
         entries = []
@@ -284,7 +294,9 @@ class PatternGenerator:
         prompt, requested = self.resolve_prompt(request)
         if not self.check_attributes:
             requested = None
-        lengths = BodyLengths.from_measurements(complete_measurements(request.body))
+        body = complete_measurements(request.body)
+        lengths = BodyLengths.from_measurements(body)
+        graded_to = body if self.grades_bodies and request.grade and request.body else None
         best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
         text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
@@ -296,15 +308,29 @@ class PatternGenerator:
             latents = self._latents_for(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
                                         [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
             for i, latent in zip(pending, latents):
-                decoded = self.autoencoder.decode_latent(latent)
-                if not decoded.valid:
+                spec = self._valid_pattern(latent, graded_to)
+                if spec is None:
                     continue
-                misses = _contradiction_count(requested, decoded.specification, lengths)
+                misses = _contradiction_count(requested, spec, lengths)
                 if best[i] is None or misses < best[i][0]:
-                    best[i] = (misses, decoded.specification)
+                    best[i] = (misses, spec)
         if any(b is None for b in best):
             raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
         return [spec for _, spec in best]
+
+    def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
+        """The decoded pattern of one latent (graded to `body` when given), or None when it is not valid."""
+        from ..conditions.body import complete_measurements
+        from ..pattern.grading import grade_pattern
+        from ..pattern.validation import validate_specification
+
+        decoded = self.autoencoder.decode_latent(latent)
+        if not decoded.valid:
+            return None
+        if body is None:
+            return decoded.specification
+        graded = grade_pattern(decoded.specification, complete_measurements({}), body)
+        return None if validate_specification(graded) else graded
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers."""

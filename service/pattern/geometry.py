@@ -50,3 +50,25 @@ def polygon_area(points: np.ndarray) -> float:
         return 0.0
     # The shoelace sum over the segments i -> i + 1, the closing one (last -> first) added on its own.
     return 0.5 * float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0])
+
+
+def edge_length_of(panel: Panel, index: int) -> float:
+    """The length (cm) of edge `index` of the panel, curves included."""
+    edge = panel.edges[index]
+    v = np.asarray(panel.vertices, dtype=np.float64)
+    c = edge.curvature
+    return curves.edge_length(v[edge.endpoints[0]], v[edge.endpoints[1]], c.type if c else curves.STRAIGHT,
+                              c.params if c else None)
+
+
+def labelled_length(spec, label: str) -> float:
+    """The summed length (cm) of a pattern's edges that carry `label` (e.g. "lower_interface": its waist girth)."""
+    return sum(edge_length_of(panel, k) for panel in spec.pattern.panels.values()
+               for k, edge in enumerate(panel.edges) if edge.label == label)
+
+
+def seam_length_differences(spec) -> np.ndarray:
+    """(stitches,) |length of one side - length of the other| (cm) of each stitch; gathered seams differ by design."""
+    panels = spec.pattern.panels
+    return np.array([abs(edge_length_of(panels[s[0].panel], s[0].edge) - edge_length_of(panels[s[1].panel], s[1].edge))
+                     for s in spec.pattern.stitches])

@@ -57,7 +57,8 @@ def generate_patterns(generator: Any, inputs: GenerationInputs) -> list[Specific
     """The pipeline's patterns, each validated: a broken pattern is never returned."""
     sketch_front, sketch_back = _preprocessed_sketches(inputs)
     request = GenerationRequest(prompt=inputs.prompt, sketch_front=sketch_front, sketch_back=sketch_back, body=inputs.body,
-                                seed=inputs.seed, steps=inputs.steps, guidance=inputs.guidance, num_samples=inputs.num_samples)
+                                seed=inputs.seed, steps=inputs.steps, guidance=inputs.guidance, num_samples=inputs.num_samples,
+                                grade=inputs.grade)
     specs = generator.generate(request)
     prefix = (lambda i: f"samples.{i}.") if len(specs) > 1 else (lambda i: "")
     problems = [Problem(prefix(i) + p.where, p.what) for i, spec in enumerate(specs) for p in validate_specification(spec)]
