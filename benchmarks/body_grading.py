@@ -1,18 +1,20 @@
 """Benchmark: how close does grading come to a pattern made for the body? (made-to-measure without the model)
 
-    python benchmarks/body_grading.py [--designs 40] [--bodies 3] [--seed 5]
+    python benchmarks/body_grading.py [--designs 40] [--bodies 3] [--seed 5] [--real DIR --limit N]
 
 Draws designs from GarmentCode's design space and makes each with the garment engine on the mean body and on
 sampled bodies. The mean-body pattern graded to a body (`service.pattern.grading`) is scored against the engine's
 own pattern for that body with the Table-2 metrics (Panel L2, Transl L2: cm), beside the ungraded mean-body
 pattern as the baseline. Also printed: the waist girth response (slope of the `lower_interface` length against
 the body's waist; the engine's is 1), seam length differences, and how many graded patterns stay valid.
-Needs the shared design space (`../shared/data/garmentcode/design_params/default.yaml`).
+With `--real DIR`: also grades the first N real patterns under DIR (GarmentCodeData, all on the mean body) to
+sampled bodies and counts those that stay valid. Needs the shared design space (`../shared/data/garmentcode/design_params/default.yaml`).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -40,6 +42,8 @@ def main() -> None:
     parser.add_argument("--designs", type=int, default=40)
     parser.add_argument("--bodies", type=int, default=3, help="sampled bodies per design")
     parser.add_argument("--seed", type=int, default=5)
+    parser.add_argument("--real", help="a GarmentCodeData folder: also grade its patterns to sampled bodies")
+    parser.add_argument("--limit", type=int, default=500, help="with --real: how many of its patterns")
     args = parser.parse_args()
     space, rng = load_yaml(DEFAULT_SPACE), np.random.default_rng(args.seed)
     mean = complete_measurements({})
@@ -100,6 +104,26 @@ def main() -> None:
     print(f"body grading: {pairs} patterns from {designs} designs, Panel L2 {u['panel_l2_cm']:.2f} -> {g['panel_l2_cm']:.2f} cm, "
           f"Transl L2 {u['translation_l2_cm']:.2f} -> {g['translation_l2_cm']:.2f} cm, {invalid} invalid after grading, "
           f"{1000 * seconds / max(pairs, 1):.1f} ms per pattern")
+    if args.real:
+        grade_real(args.real, args.limit, args.seed + 2)
+
+
+def grade_real(folder: str, limit: int, seed: int) -> None:
+    """Grade real mean-body patterns to sampled bodies; print how many stay valid."""
+    files = sorted(Path(folder).glob("*/*_specification.json"))[:limit]
+    mean, bodies = complete_measurements({}), sample_bodies(len(files), seed=seed)
+    invalid, waist_ratio = [], []
+    for path, body in zip(tqdm(files, desc="real patterns"), bodies):
+        spec = parse_specification(json.loads(path.read_text()))
+        graded = grade_pattern(spec, mean, complete_measurements(body))
+        if validate_specification(graded):
+            invalid.append(path.parent.name)
+        before = labelled_length(spec, "lower_interface")
+        if before > 0:
+            waist_ratio.append(labelled_length(graded, "lower_interface") / before / (body["waist"] / mean["waist"]))
+    print(f"real patterns graded: {len(files)} to sampled bodies, {len(files) - len(invalid)} valid, {len(invalid)} invalid "
+          f"{invalid[:5]}; waist girth ratio / body waist ratio: median {np.median(waist_ratio):.3f}, "
+          f"5-95% {np.percentile(waist_ratio, 5):.3f}-{np.percentile(waist_ratio, 95):.3f} ({len(waist_ratio)} with a waist)")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,10 @@
 """Benchmark: generation of one pattern on this machine's CPU cores, as the service runs it.
 
-    python benchmarks/generate_speed.py [--steps 12] [--guidance 3] [--repeats 20] [--threads T] [--sketch]
+    python benchmarks/generate_speed.py [--steps 12] [--guidance 3] [--repeats 20] [--threads T] [--sketch] [--body]
 
 Prints, median and p90 over the prompts: the text encoder, the whole sampler (all steps, guidance batched),
-the decoder with repair and validation, and end to end; plus the denoiser's FLOPs: the context graph (once per
+the decoder with repair and validation, and end to end (with `--body`: on sampled bodies, so graded to them where
+the installed denoiser is); plus the denoiser's FLOPs: the context graph (once per
 request, for both guidance passes), each step's call, and the whole pattern.
 """
 
@@ -19,6 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from service.conditions.body import sample_bodies  # noqa: E402
 from service.inference.pipeline import GenerationRequest, PatternGenerator, guided_sample, initial_noise  # noqa: E402
 
 PROMPTS = [
@@ -41,16 +43,18 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=20)
     parser.add_argument("--threads", type=int, default=None)
     parser.add_argument("--sketch", action="store_true", help="also give a sketch (exercises the fusion inputs)")
+    parser.add_argument("--body", action="store_true", help="also give a sampled body (every measurement)")
     args = parser.parse_args()
     generator = PatternGenerator(threads=args.threads)
     sketch = None
     if args.sketch:
         sketch = np.zeros((128, 128), dtype=np.float32)
         sketch[20:108, 30] = sketch[20:108, 98] = sketch[20, 30:98] = sketch[108, 30:98] = 1.0
+    bodies = sample_bodies(args.repeats, seed=2) if args.body else [{}] * args.repeats
     text_ms, sampler_ms, decode_ms, total_ms = [], [], [], []
     generator.generate(GenerationRequest(prompt=PROMPTS[0], steps=args.steps, guidance=args.guidance))  # warm up
     for k in range(args.repeats):
-        request = GenerationRequest(prompt=PROMPTS[k % len(PROMPTS)], sketch_front=sketch, seed=k, steps=args.steps, guidance=args.guidance)
+        request = GenerationRequest(prompt=PROMPTS[k % len(PROMPTS)], sketch_front=sketch, body=bodies[k], seed=k, steps=args.steps, guidance=args.guidance)
         t0 = time.perf_counter()
         conditional, unconditional = generator.condition_feeds(request)
         t1 = time.perf_counter()

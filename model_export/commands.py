@@ -61,12 +61,15 @@ def cmd_evaluate_generate(args) -> int:
     if unknown or not conditions:
         print(f"--conditions takes a comma-separated subset of {','.join(CONDITIONS)}, not {args.conditions!r}")
         return 2
+    if args.update_manifest and args.no_grade:
+        print("--no-grade measures a configuration the service does not serve: it is not recorded in the manifest")
+        return 2
     samples = selected_samples(args)
     generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare,
-                                 grade_bodies=not args.bare)
+                                 grade_bodies=not (args.bare or args.no_grade))
     result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
     print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}"
-          f"{'; bare denoiser' if args.bare else ''}): "
+          f"{'; bare denoiser' if args.bare else '; not graded' if args.no_grade and generator.denoiser.entry.get('body_grading') else ''}): "
           + format_generation_metrics(result["metrics"], result["attributes"]))
     if args.json:
         with open(args.json, "w") as handle:
@@ -210,6 +213,7 @@ def register(commands) -> None:
     p.add_argument("--json", help="also write the metrics and failures to this file")
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
     p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
+    p.add_argument("--no-grade", action="store_true", help="generate: the draws not graded to the sample's body (the rest as served)")
     p.set_defaults(run=cmd_evaluate)
 
     p = commands.add_parser("dataset", help="build the conditioned training set")

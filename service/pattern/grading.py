@@ -10,7 +10,8 @@ body to the target body, and brought back into the panel's plane.
   target's height by the landmarks floor, crotch, hip, waist, bust and neck level and the top of the
   head (piecewise linear); x and z, around the body's vertical axis, scale by the girth ratio at that
   height (hips below the hip level, then waist, bust and shoulders). Front and back panels of one zone
-  scale alike, so the seams between them keep equal lengths.
+  scale alike, so the seams between them keep equal lengths. A panel that faces the front or the back
+  keeps its depth, as GarmentCode lays such panels out at fixed depths.
 - Arm panels (sleeves, cuffs) follow the arm map of their side: along the sleeve's axis (its panel x
   axis, GarmentCode's sleeve frame) lengths scale by arm length; across it, by the torso's girth ratio at
   the shoulder end, tending to the wrist ratio at the wrist. The shoulder end moves with the torso map,
@@ -30,6 +31,9 @@ from .curves import CIRCLE, absolute_to_relative, circle_arc_angles, circle_from
 from .panel_slots import panel_label
 from .placement import euler_to_matrix
 from .spec import Specification
+
+# A panel whose normal is within about 30 degrees of the z axis faces the front or the back.
+FACING_COS = float(np.cos(np.deg2rad(30.0)))
 
 # Torso landmarks, bottom to top; each is a height above the floor (cm) of a complete measurement set.
 LANDMARKS = ("floor", "crotch", "hip", "waist", "bust", "neck", "head")
@@ -145,12 +149,20 @@ def _rebuilt_panel(panel, points: np.ndarray, curves, translation: np.ndarray) -
     for index, curve_type, row in curves:
         edge = panel.edges[index]
         start, end = vertices[edge.endpoints[0]], vertices[edge.endpoints[1]]
-        if curve_type == CIRCLE:
-            radius, large_arc, right = circle_from_points(start, end, points[row])
-            params = [radius, int(large_arc), int(right)]
-        else:
-            k = 1 if curve_type == "quadratic" else 2
-            params = absolute_to_relative(start, end, points[row:row + k]).tolist()
+        original = edge.curvature.params
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if curve_type == CIRCLE:
+                radius, large_arc, right = circle_from_points(start, end, points[row])
+                params = [radius, int(large_arc), int(right)]
+                if not np.isfinite(radius):  # the moved arc came out straight: keep its shape, scaled with its chord
+                    old_chord = np.subtract(*np.asarray(panel.vertices, dtype=np.float64)[list(edge.endpoints)])
+                    scale = float(np.hypot(*(end - start)) / max(np.hypot(*old_chord), 1e-9))
+                    params = [float(original[0]) * scale, int(original[1]), int(original[2])]
+            else:
+                k = 1 if curve_type == "quadratic" else 2
+                params = absolute_to_relative(start, end, points[row:row + k]).tolist()
+                if not np.all(np.isfinite(params)):  # a zero-length edge: relative control points are kept as they were
+                    params = [list(p) for p in original]
         document["edges"][index]["curvature"]["params"] = params
     return document
 
@@ -237,6 +249,9 @@ def grade_pattern(spec: Specification, source: Mapping[str, float], target: Mapp
         else:
             moved = grading.torso(world)
         new_translation = moved[-1]
+        if abs(rotation[2, 2]) > FACING_COS:
+            # GarmentCode lays front and back panels out at fixed depths in front of and behind any body.
+            new_translation[2] = translation[2]
         local = (moved[:-1] - new_translation) @ rotation  # (k, 3): back into the panel frame
         document["pattern"]["panels"][name] = _rebuilt_panel(panel, local[:, :2], curves, new_translation)
     return Specification.model_validate(document)
