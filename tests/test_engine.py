@@ -17,7 +17,7 @@ from model_export.engine.fidelity import compare_with_real, same_topology
 from model_export.engine.garment import WAIST_LABEL, build_pattern, design_values
 from model_export.engine.sample import DEFAULT_SPACE, remake_designs, sample_garments
 from service.conditions.body import sample_bodies
-from service.pattern.curves import edge_length
+from service.pattern.geometry import labelled_length
 from service.pattern.metrics import ReconstructionScores
 from service.pattern.spec import parse_specification
 from service.pattern.validation import validate_specification
@@ -113,18 +113,8 @@ def _design(**meta) -> dict:
     }
 
 
-def _labelled_length(spec: dict, label: str, panels=None) -> float:
-    total = 0.0
-    for name, panel in spec["pattern"]["panels"].items():
-        if panels and name not in panels:
-            continue
-        v = np.asarray(panel["vertices"])
-        for e in panel["edges"]:
-            if e.get("label") == label:
-                c = e.get("curvature")
-                total += edge_length(v[e["endpoints"][0]], v[e["endpoints"][1]], c["type"] if c else "straight",
-                                     c["params"] if c else None)
-    return total
+def _labelled_length(spec: dict, label: str) -> float:
+    return labelled_length(parse_specification(spec), label)
 
 
 BODIES = sample_bodies(6, seed=3)

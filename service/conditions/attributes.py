@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from ..pattern import curves, panel_slots
-from ..pattern.geometry import edge_polylines, outline, polygon_area
+from ..pattern.geometry import edge_length_of, edge_polylines, outline, polygon_area
 from ..pattern.placement import euler_to_matrix, panel_to_world
 from ..pattern.spec import Panel, Specification
 from .body import MEASUREMENTS, derived_values
@@ -346,10 +346,7 @@ class _Geometry:
 
     def edge_length(self, name: str, k: int) -> float:
         """Length (cm) of an edge: exact for lines and arcs (girths are measured with it)."""
-        edge, vertices = self.panels[name].edges[k], self.vertices(name)
-        c = edge.curvature
-        return curves.edge_length(vertices[edge.endpoints[0]], vertices[edge.endpoints[1]],
-                                  c.type if c else curves.STRAIGHT, c.params if c else None)
+        return edge_length_of(self.panels[name], k)
 
     def edges_stitched_to(self, name: str, others) -> list[int]:
         """Edges of a panel stitched to any of the panels `others`."""

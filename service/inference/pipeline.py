@@ -208,6 +208,7 @@ class PatternGenerator:
         check_attributes: a draw that contradicts the asked-for garment is redrawn; grade_bodies: draws of a
         denoiser that draws for the mean body are graded to the request's body (BODY_GRADING). All off: the
         bare model."""
+        from ..conditions.body import complete_measurements
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
         from .models import MODEL_DIR, ModelUnavailable
@@ -229,6 +230,7 @@ class PatternGenerator:
                 pass  # sketches then condition the denoiser alone
         self.check_attributes = check_attributes
         self.grades_bodies = grade_bodies and self.denoiser.entry.get("body_grading") == BODY_GRADING
+        self.mean_body = complete_measurements({})  # the body a BODY_GRADING denoiser draws for
 
     def describe(self) -> list[dict]:
         entries = []
@@ -320,7 +322,6 @@ class PatternGenerator:
 
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
         """The decoded pattern of one latent (graded to `body` when given), or None when it is not valid."""
-        from ..conditions.body import complete_measurements
         from ..pattern.grading import grade_pattern
         from ..pattern.validation import validate_specification
 
@@ -329,7 +330,7 @@ class PatternGenerator:
             return None
         if body is None:
             return decoded.specification
-        graded = grade_pattern(decoded.specification, complete_measurements({}), body)
+        graded = grade_pattern(decoded.specification, self.mean_body, body)
         return None if validate_specification(graded) else graded
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
