@@ -29,7 +29,7 @@ import numpy as np
 
 from .curves import CIRCLE, absolute_to_relative, circle_arc_angles, circle_from_points, relative_to_absolute
 from .panel_slots import panel_label
-from .placement import euler_to_matrix
+from .placement import euler_to_matrix, panel_to_world
 from .spec import Specification
 
 # A panel whose normal is within about 30 degrees of the z axis faces the front or the back.
@@ -180,7 +180,7 @@ def _arm_frames(spec: Specification) -> dict[int, tuple[np.ndarray, np.ndarray]]
             if panel_label(name) != "arm" or "sleeve" not in name:
                 continue
             rotation = euler_to_matrix(panel.rotation)
-            world = np.asarray(panel.vertices, dtype=np.float64) @ rotation[:, :2].T + np.asarray(panel.translation)
+            world = panel_to_world(np.asarray(panel.vertices, dtype=np.float64), rotation, panel.translation)
             if np.sign(world[:, 0].mean()) != side:
                 continue
             points.append(world)
@@ -218,9 +218,8 @@ def _lower_shift(spec: Specification, waist: float) -> float:
     heights = []
     for name, k in waist_edges:
         panel = panels[name]
-        rotation = euler_to_matrix(panel.rotation)
         ends = np.asarray(panel.vertices, dtype=np.float64)[list(panel.edges[k].endpoints)]  # (2, 2)
-        heights += list((ends @ rotation[:, :2].T + np.asarray(panel.translation))[:, 1])
+        heights += list(panel_to_world(ends, euler_to_matrix(panel.rotation), panel.translation)[:, 1])
     return waist - float(np.mean(heights))
 
 
@@ -235,12 +234,14 @@ def grade_pattern(spec: Specification, source: Mapping[str, float], target: Mapp
         return spec.model_copy(deep=True)
     arms = _arm_frames(spec)
     shift = _lower_shift(spec, grading.waist)
-    document = spec.model_dump(mode="json", exclude_none=True)
+    # Everything but the panels as it was; each panel is rebuilt from its own dump in `_rebuilt_panel`.
+    document = spec.model_dump(mode="json", exclude_none=True, exclude={"pattern": {"panels"}})
+    document["pattern"]["panels"] = {}
     for name, panel in spec.pattern.panels.items():
         rotation = euler_to_matrix(panel.rotation)  # (3, 3)
         translation = np.asarray(panel.translation, dtype=np.float64)
         points, curves = _panel_points(panel)  # (k, 2)
-        world = np.concatenate([points @ rotation[:, :2].T + translation, translation[None]])  # (k + 1, 3)
+        world = np.concatenate([panel_to_world(points, rotation, translation), translation[None]])  # (k + 1, 3)
         side = int(np.sign(world[:-1, 0].mean())) or 1
         if panel_label(name) == "arm" and side in arms:
             moved = grading.arm(world, *arms[side])
