@@ -99,7 +99,16 @@ def cmd_export(args) -> int:
         return 0
     if args.model == "diffusion":
         from model_export.diffusion.export import export_diffusion, split_installed
+        from service.inference.pipeline import DIFFUSION as DIFFUSION_NAME
 
+        if args.recover_to:
+            from model_export.diffusion.recover import recover_checkpoint
+
+            info = recover_checkpoint(args.model_dir, args.recover_to)
+            source = info["recovered_from"]
+            print(f"rebuilt {DIFFUSION_NAME} {source['version']} from {source['model_dir']} into {args.recover_to}: "
+                  f"sampler gap torch vs the installed graphs {source['sampler_gap']:.2e}")
+            return 0
         if args.split_installed:
             entry = split_installed(args.model_dir, args.version)  # None keeps the installed version
             print(f"split {entry['name']} {entry['version']} into context and step graphs: sampler parity whole vs split "
@@ -196,6 +205,9 @@ def register(commands) -> None:
                    help="ae: quantize the installed float encoder and decoder to int8 again, without a checkpoint")
     p.add_argument("--split-installed", action="store_true",
                    help="diffusion: split the installed whole-graph denoiser into its context and step graphs, without a checkpoint")
+    p.add_argument("--recover-to", default="", metavar="PATH",
+                   help="diffusion: rebuild a training checkpoint of the installed denoiser at PATH from its ONNX files "
+                        "(a lost runs/ checkpoint; step 2 continues from it as init_from)")
     p.add_argument("--keep-installed", action="store_true",
                    help="reader: the installed reader's members (an ensemble) join the new ones in one file")
     p.set_defaults(run=cmd_export)

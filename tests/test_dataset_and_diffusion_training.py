@@ -81,3 +81,17 @@ def test_both_training_steps_run_resume_and_export_a_sampler_that_matches_torch(
     entry = export_diffusion(result["checkpoint"], model_dir)
     assert entry["conditions"] == ["text", "sketch", "body"] and entry["parity_max_abs"] < 1e-3
     assert entry["latent_space"] == ckpt["latent_space"]
+
+    # A lost step-2 checkpoint is rebuilt from its export, and step 2 continues from it: the fusion it learned is
+    # kept (not made anew), the frozen layers stay frozen.
+    from model_export.diffusion.recover import recover_checkpoint
+
+    recover_checkpoint(model_dir, tmp_path / "recovered.pt")
+    recovered = torch.load(tmp_path / "recovered.pt", weights_only=False)["model"]
+    assert all(torch.equal(recovered[k], ckpt["model"][k]) for k in ckpt["model"])
+    more = TrainConfig(out_dir=str(tmp_path / "more"), step=2, init_from=str(tmp_path / "recovered.pt"), max_steps=2, **common)
+    model, _, _ = build_model(more, slot_values=48)
+    assert all(torch.equal(model.state_dict()[k], recovered[k]) for k in recovered)
+    continued = torch.load(train(more)["checkpoint"], weights_only=False)["model"]
+    assert all(torch.equal(recovered[k], continued[k]) for k in frozen)
+    assert not torch.equal(recovered["fusion.queries"], continued["fusion.queries"])

@@ -169,3 +169,43 @@ def test_an_installed_whole_graph_is_split_in_place_once(tmp_path):
     assert model_entry(DIFFUSION, tmp_path) == entry  # written, and every file matches its sha256
     with pytest.raises(ValueError, match="split already"):
         split_installed(tmp_path)
+
+
+@pytest.mark.parametrize("conditions", [False, True])
+def test_a_lost_checkpoint_is_rebuilt_exactly_from_the_installed_export(tmp_path, conditions):
+    pytest.importorskip("onnx")
+    from model_export.diffusion.export import export_split_denoiser, split_files
+    from model_export.diffusion.recover import recover_checkpoint
+    from service.inference.models import set_model_entry
+    from service.inference.pipeline import DIFFUSION
+
+    model = PatternDiT(DiT_Tiny())
+    if conditions:
+        model.add_conditions()
+    model = randomized(model)
+    export_split_denoiser(model, tmp_path)
+    set_model_entry(DIFFUSION, {"name": DIFFUSION, "version": "1.0.0", "model_config": model.cfg.to_dict(), "latent_scale": 0.9,
+                                "files": split_files(tmp_path)}, tmp_path)
+    info = recover_checkpoint(tmp_path, tmp_path / "ckpt.pt")
+    assert info["recovered_from"]["sampler_gap"] < 1e-5 and info["latent_scale"] == 0.9
+    rebuilt = torch.load(tmp_path / "ckpt.pt", weights_only=False)["model"]
+    original = model.state_dict()
+    assert rebuilt.keys() == original.keys()
+    for name, value in original.items():  # every weight, bit for bit: none was left at its random fill
+        assert torch.equal(rebuilt[name], value), name
+
+
+def test_a_rebuilt_checkpoint_of_another_model_is_refused(tmp_path):
+    pytest.importorskip("onnx")
+    from model_export.diffusion.export import export_split_denoiser, split_files
+    from model_export.diffusion.recover import RecoveryError, recover_model
+    from service.inference.models import set_model_entry
+    from service.inference.pipeline import DIFFUSION
+
+    model = randomized(PatternDiT(DiT_Tiny()))
+    export_split_denoiser(model, tmp_path)
+    config = {**model.cfg.to_dict(), "width": 64}  # a manifest that names another architecture than its files hold
+    set_model_entry(DIFFUSION, {"name": DIFFUSION, "version": "1.0.0", "model_config": config, "latent_scale": 1.0,
+                                "files": split_files(tmp_path)}, tmp_path)
+    with pytest.raises(RecoveryError):
+        recover_model(tmp_path)

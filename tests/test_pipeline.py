@@ -173,3 +173,30 @@ def test_the_mean_body_given_is_no_grading_at_all(generators):
     given = checked.generate(GenerationRequest(body=complete_measurements({}), **request))[0]
     drawn = checked.generate(GenerationRequest(body=complete_measurements({}), grade=False, **request))[0]
     assert spec_bytes(given) == spec_bytes(drawn)
+
+
+def test_a_draw_in_pieces_is_redrawn_and_never_returned_in_pieces(generators, monkeypatch):
+    from conftest import make_skirt_document
+    from service.pattern.geometry import garment_pieces
+    from service.pattern.postprocess import DecodedPattern
+
+    _, bare = generators
+    document = make_skirt_document()
+    document["pattern"]["panels"]["sl_right_cuff_f"] = {
+        "translation": [40.0, 100.0, 0.0], "rotation": [0.0, 0.0, 0.0], "label": "arm",
+        "vertices": [[0.0, 0.0], [8.0, 0.0], [8.0, 5.0], [0.0, 5.0]], "edges": [{"endpoints": [k, (k + 1) % 4]} for k in range(4)]}
+    in_pieces, whole = parse_specification(document), parse_specification(make_skirt_document())
+    draws = []
+
+    def decode_latent(latent):  # the first draw falls apart, the next comes whole
+        draws.append(latent)
+        return DecodedPattern(in_pieces if len(draws) == 1 else whole)
+
+    monkeypatch.setattr(bare.autoencoder, "decode_latent", decode_latent)
+    spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]
+    assert len(draws) == 2 and spec_bytes(spec) == spec_bytes(whole)
+    draws.clear()
+    monkeypatch.setattr(bare.autoencoder, "decode_latent", lambda latent: draws.append(latent) or DecodedPattern(in_pieces))
+    spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]  # every draw falls apart: the garment is kept
+    assert len(draws) == pipeline_module.MAX_GENERATION_ATTEMPTS
+    assert len(garment_pieces(spec)) == 1 and set(spec.pattern.panels) == {"skirt_front", "skirt_back"}

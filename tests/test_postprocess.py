@@ -1,3 +1,5 @@
+import copy
+
 import numpy as np
 
 from conftest import GARMENTCODEDATA, needs_shared_data
@@ -222,3 +224,56 @@ def test_a_stitch_whose_decoded_tags_disagree_by_centimetres_is_kept(skirt_spec)
     decoded = decode_and_validate(features)
     assert decoded.valid and len(decoded.specification.pattern.stitches) == 2
     assert not any("without a partner" in r for r in decoded.repairs)
+
+
+def test_a_panel_in_a_slot_its_bottom_has_none_in_is_dropped_with_its_stitches(skirt_spec):
+    features = rep.encode_pattern(skirt_spec).edge_features.copy().reshape(rep.NUM_SLOTS, rep.MAX_EDGES, rep.NUM_FEATURES)
+    extra = 37  # bottom slot 13: with the skirt's two panels it reads as pants, which have 12 bottom slots
+    features[extra] = features[25]
+    features[extra, :, rep.TRANSLATION] += 40.0
+    decoded = decode_and_validate(features.reshape(-1, rep.NUM_FEATURES))
+    assert decoded.valid, decoded.problems
+    assert set(decoded.specification.pattern.panels) == {"skirt_front", "skirt_back"}
+    assert len(decoded.specification.pattern.stitches) == 2  # the copy took its stitch tags along; none is kept
+    assert any("slot 37: dropped its panel" in r and "has no panel there" in r for r in decoded.repairs)
+
+
+def _with_loose_cuff(skirt_document):
+    skirt_document["pattern"]["panels"]["sl_right_cuff_f"] = {
+        "translation": [40.0, 100.0, 0.0], "rotation": [0.0, 0.0, 0.0], "label": "arm",
+        "vertices": [[0.0, 0.0], [8.0, 0.0], [8.0, 5.0], [0.0, 5.0]],
+        "edges": [{"endpoints": [k, (k + 1) % 4]} for k in range(4)]}
+    skirt_document["pattern"]["panel_order"].append("sl_right_cuff_f")
+    return parse_specification(skirt_document)
+
+
+def test_a_garment_is_one_piece_and_a_panel_sewn_to_nothing_is_another(skirt_spec, skirt_document):
+    from service.pattern.geometry import garment_pieces
+
+    assert [sorted(p) for p in garment_pieces(skirt_spec)] == [["skirt_back", "skirt_front"]]
+    assert garment_pieces(_with_loose_cuff(copy.deepcopy(skirt_document))) == [["skirt_front", "skirt_back"], ["sl_right_cuff_f"]]
+    skirt_document["pattern"]["stitches"] = []  # two panels sewn to nothing: two pieces, the larger first
+    pieces = garment_pieces(parse_specification(skirt_document))
+    assert len(pieces) == 2 and all(len(p) == 1 for p in pieces)
+
+
+def test_the_main_piece_keeps_the_garment_and_drops_what_is_sewn_apart(skirt_spec, skirt_document):
+    from service.pattern.postprocess import main_piece
+
+    assert main_piece(skirt_spec) is skirt_spec
+    repairs = []
+    kept = main_piece(_with_loose_cuff(skirt_document), repairs)
+    assert set(kept.pattern.panels) == {"skirt_front", "skirt_back"}
+    assert kept.pattern.panel_order == ["skirt_back", "skirt_front"]
+    assert [[s.model_dump() for s in st[:2]] for st in kept.pattern.stitches] == [[s.model_dump() for s in st[:2]] for st in skirt_spec.pattern.stitches]
+    assert kept.pattern.stitches[1][2] == "right_wrong"
+    assert not validate_specification(kept)
+    assert repairs == ["dropped 1 panels sewn apart from the garment: sl_right_cuff_f"]
+
+
+@needs_shared_data
+def test_every_real_garment_is_one_piece(shared_specs):
+    from service.pattern.geometry import garment_pieces
+
+    apart = [path.name for path, spec in shared_specs if len(garment_pieces(spec)) > 1]
+    assert not apart, apart[:5]

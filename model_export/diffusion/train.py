@@ -6,6 +6,7 @@
 Step 1 trains the whole DiT on text with the caption dropped (-> the empty prompt) 10% of the time.
 Step 2 starts from the step-1 checkpoint, adds the sketch-body fusion and trains only it and the output
 layers of self- and cross-attention in every block; text and sketch are each dropped with probability 0.25.
+Started from a step-2 checkpoint instead, it continues that step 2 (fresh optimizer and schedule).
 `out_dir/ckpt.pt` holds model, optimizer, step, config, history and the latent scale; a rerun resumes.
 """
 
@@ -147,7 +148,10 @@ def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float |
     if model.cfg.slot_values != slot_values:
         raise ValueError(f"the step-1 checkpoint {cfg.init_from} takes slot tokens of {model.cfg.slot_values} values, "
                          f"the auto-encoder in {cfg.model_dir} makes {slot_values}: train step 1 on this auto-encoder first")
-    model.add_conditions()
+    if not model.cfg.with_conditions:
+        model.add_conditions()  # a step-1 checkpoint: the fusion is new
+    # else a step-2 checkpoint (an earlier step 2, or one rebuilt from an export by `recover.py`): its step 2
+    # continues, with a fresh optimizer and schedule
     return model, float(ckpt["latent_scale"]), ckpt
 
 
@@ -162,7 +166,7 @@ def train(cfg: TrainConfig) -> dict:
     if len(val_rows) == 0:  # tiny sets (tests): validate on the training rows
         val_rows = train_rows[: max(1, len(train_rows) // 4)]
 
-    model, step1_scale, _ = build_model(cfg, data.latents.shape[-1])
+    model, step1_scale, init_ckpt = build_model(cfg, data.latents.shape[-1])
     latent_scale = step1_scale or float(data.latents[train_rows].std())
     params = model.parameters() if cfg.step == 1 else model.step2_parameters()
     if cfg.step == 2:
@@ -200,6 +204,10 @@ def train(cfg: TrainConfig) -> dict:
 
     start, running = time.time(), []
     batches = Batches(data, train_rows, cfg, latent_scale, cfg.seed + step)
+    if step == 0 and init_ckpt is not None and init_ckpt["model_config"].get("with_conditions"):
+        # A continued step 2: where it starts from, on this data (the figure the previous run ended with, if the
+        # data was rebuilt the same).
+        print(f"starting model {cfg.init_from}: validation v-MSE {validation_loss(model, batches, val_rows):.4f}")
     bar = tqdm(total=cfg.max_steps, initial=step, desc=f"diffusion step {cfg.step}", unit="it")
     model.train()
     minutes = lambda: (elapsed_before + time.time() - start) / 60  # noqa: E731  (a resumed run keeps its clock)

@@ -310,10 +310,12 @@ class PatternGenerator:
             latents = self._latents_for(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
                                         [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
             for i, latent in zip(pending, latents):
-                spec = self._valid_pattern(latent, graded_to)
-                if spec is None:
+                drawn = self._valid_pattern(latent, graded_to)
+                if drawn is None:
                     continue
-                misses = _contradiction_count(requested, spec, lengths)
+                spec, trimmed = drawn
+                # A draw that had to lose panels sewn apart from the garment ranks below one that came whole.
+                misses = _contradiction_count(requested, spec, lengths) + int(trimmed)
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, spec)
         if any(b is None for b in best):
@@ -321,17 +323,26 @@ class PatternGenerator:
         return [spec for _, spec in best]
 
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
-        """The decoded pattern of one latent (graded to `body` when given), or None when it is not valid."""
+        """(the decoded pattern of one latent in one piece, graded to `body` when given; whether panels sewn apart
+        from the garment were dropped to make it one piece), or None when it is not valid."""
+        from ..pattern.geometry import garment_pieces
         from ..pattern.grading import grade_pattern
+        from ..pattern.postprocess import main_piece
         from ..pattern.validation import validate_specification
 
         decoded = self.autoencoder.decode_latent(latent)
         if not decoded.valid:
             return None
+        spec = decoded.specification
+        # The denoiser can draw a cuff without its sleeve or a gore outside the ring: no GarmentCode garment has
+        # panels sewn to nothing (`garment_pieces`), and they would fall off in simulation, so they go.
+        trimmed = len(garment_pieces(spec)) > 1
+        if trimmed:
+            spec = main_piece(spec)
         if body is None:
-            return decoded.specification
-        graded = grade_pattern(decoded.specification, self.mean_body, body)
-        return None if validate_specification(graded) else graded
+            return spec, trimmed
+        graded = grade_pattern(spec, self.mean_body, body)
+        return None if validate_specification(graded) else (graded, trimmed)
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers."""

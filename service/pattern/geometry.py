@@ -72,3 +72,27 @@ def seam_length_differences(spec) -> np.ndarray:
     panels = spec.pattern.panels
     return np.array([abs(edge_length_of(panels[s[0].panel], s[0].edge) - edge_length_of(panels[s[1].panel], s[1].edge))
                      for s in spec.pattern.stitches])
+
+
+def garment_pieces(spec) -> list[list[str]]:
+    """The panels grouped into the pieces that their stitches sew together, the largest piece (by panel area)
+    first. A garment is one piece: every one of the 2,761 GarmentCodeData patterns is, and a panel sewn to
+    nothing, or a group sewn only among itself (a cuff without its sleeve), falls off the body in simulation."""
+    panels = spec.pattern.panels
+    parent = {name: name for name in panels}
+
+    def root(name: str) -> str:
+        while parent[name] != name:
+            parent[name] = parent[parent[name]]  # path halving
+            name = parent[name]
+        return name
+
+    for stitch in spec.pattern.stitches:
+        a, b = stitch[0].panel, stitch[1].panel
+        if a in parent and b in parent:
+            parent[root(a)] = root(b)
+    pieces: dict[str, list[str]] = {}
+    for name in panels:
+        pieces.setdefault(root(name), []).append(name)
+    area = lambda piece: sum(abs(polygon_area(outline(panels[name]))) for name in piece)  # noqa: E731
+    return sorted(pieces.values(), key=area, reverse=True)

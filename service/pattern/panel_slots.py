@@ -78,7 +78,12 @@ def panel_label(name: str) -> str:
 
 
 class PanelNameError(ValueError):
-    """A panel name that has no slot, or two panels that would share one."""
+    """A panel name that has no slot, or two panels that would share one. `slot`: the slot whose panel has no
+    name in its pattern's bottom family, where that is the error."""
+
+    def __init__(self, message: str, slot: int | None = None):
+        super().__init__(message)
+        self.slot = slot
 
 
 def slot_of(name: str) -> int:
@@ -149,6 +154,6 @@ def slot_names(occupied: list[int], family: str | None) -> dict[int, str]:
             continue
         name = BOTTOM_SLOT_NAMES[family or SKIRT][slot - FIRST_BOTTOM_SLOT]
         if name is None:
-            raise PanelNameError(f"slot {slot} holds a panel, but a {family} bottom has no panel there")
+            raise PanelNameError(f"slot {slot} holds a panel, but a {family} bottom has no panel there", slot=slot)
         names[slot] = name
     return names

@@ -19,7 +19,7 @@ from . import curves, geometry
 from . import representation as rep
 from .placement import quaternion_to_matrix
 from .spec import Specification
-from .panel_slots import slot_of
+from .panel_slots import PanelNameError, slot_of
 from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, self_intersections_of, validate_specification
 
 # How decoded stitches are paired (`rep.pair_stitched_edges`). A decoder's two tags of one stitch are not equal: on
@@ -422,6 +422,14 @@ def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
     f[free, rep.STITCH_REVERSE] = -1.0
 
 
+def _drop_slot(f: np.ndarray, slot: int, repairs: list[str], reason: str) -> None:
+    """Empty one slot of (R, 29) repaired features in place and pair the stitches again without its edges."""
+    max_edges = f.shape[0] // rep.NUM_SLOTS
+    f[slot * max_edges:(slot + 1) * max_edges] = rep.empty_edge_features(max_edges)[0]
+    repairs.append(f"slot {slot}: dropped its panel ({reason})")
+    _pair_stitches(f, repairs)
+
+
 def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
     """Raw (R, 29) features of a model (flags as logits or signs) -> repaired, decoded and validated pattern.
 
@@ -432,10 +440,18 @@ def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
     repaired = _repair_in_place(binarize(edge_features), repairs, untangle=False)  # binarize's copy is repaired
     if not (repaired[:, rep.EDGE_MASK] > 0).any():
         return DecodedPattern(None, [Problem("pattern", "the decoder produced no panel")], repairs)
-    try:
-        spec = rep.decode_pattern(repaired)
-    except ValueError as error:  # a panel where its bottom family has no slot
-        return DecodedPattern(None, [Problem("pattern.panels", str(error))], repairs)
+    spec = None
+    while spec is None:
+        try:
+            spec = rep.decode_pattern(repaired)
+        except PanelNameError as error:
+            if error.slot is None:
+                return DecodedPattern(None, [Problem("pattern.panels", str(error))], repairs)
+            # A panel in a bottom slot that the pattern's bottom has none in (a 13th panel of pants, a 7th godet):
+            # no GarmentCode garment has it, so it is dropped, its stitches freed, and the rest decoded again.
+            _drop_slot(repaired, error.slot, repairs, str(error))
+            if not (repaired[:, rep.EDGE_MASK] > 0).any():
+                return DecodedPattern(None, [Problem("pattern", "the decoder produced no panel")], repairs)
     problems = validate_specification(spec)
     folded = sorted({slot_of(p.where.removeprefix("pattern.panels.")) for p in problems if p.what.startswith(FOLDED_OUTLINE)})
     if not folded:
@@ -446,3 +462,21 @@ def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
         f[slot, :count] = untangle_outline(f[slot, :count], repairs, f"slot {slot}")
     spec = rep.decode_pattern(f.reshape(-1, rep.NUM_FEATURES))
     return DecodedPattern(spec, validate_specification(spec), repairs)
+
+
+def main_piece(spec: Specification, repairs: list[str] | None = None) -> Specification:
+    """The pattern without the pieces that are sewn apart from its largest one (`geometry.garment_pieces`): the
+    panels of the smaller pieces go, with their stitches and their places in the panel order."""
+    pieces = geometry.garment_pieces(spec)
+    if len(pieces) <= 1:
+        return spec
+    kept = set(pieces[0])
+    if repairs is not None:
+        repairs.append(f"dropped {sum(len(p) for p in pieces[1:])} panels sewn apart from the garment: "
+                       + ", ".join(sorted(n for p in pieces[1:] for n in p)))
+    document = spec.model_dump(mode="json", exclude_none=True, exclude={"pattern": {"panels"}})
+    pattern = document["pattern"]
+    pattern["panels"] = {name: panel.model_dump(mode="json", exclude_none=True) for name, panel in spec.pattern.panels.items() if name in kept}
+    pattern["stitches"] = [s for s in pattern.get("stitches", []) if s[0]["panel"] in kept]
+    pattern["panel_order"] = [n for n in pattern.get("panel_order", []) if n in kept]
+    return Specification.model_validate(document)
