@@ -95,3 +95,17 @@ def test_both_training_steps_run_resume_and_export_a_sampler_that_matches_torch(
     continued = torch.load(train(more)["checkpoint"], weights_only=False)["model"]
     assert all(torch.equal(recovered[k], continued[k]) for k in frozen)
     assert not torch.equal(recovered["fusion.queries"], continued["fusion.queries"])
+
+    # Both steps again from the rebuilt model: step 1 continues its DiT without the fusion, step 2 then takes
+    # the fusion it had learned rather than a new one.
+    again1 = TrainConfig(out_dir=str(tmp_path / "text_more"), step=1, init_from=str(tmp_path / "recovered.pt"), max_steps=2, **common)
+    model, scale, _ = build_model(again1, slot_values=48)
+    assert model.fusion is None and scale == torch.load(tmp_path / "recovered.pt", weights_only=False)["latent_scale"]
+    assert all(torch.equal(model.state_dict()[k], recovered[k]) for k in model.state_dict())
+    train(again1)
+    again2 = TrainConfig(out_dir=str(tmp_path / "cond_more"), step=2, init_from=str(tmp_path / "text_more" / "ckpt.pt"),
+                         fusion_from=str(tmp_path / "recovered.pt"), max_steps=2, **common)
+    model, _, _ = build_model(again2, slot_values=48)
+    assert all(torch.equal(model.state_dict()[k], recovered[k]) for k in recovered if k.startswith("fusion."))
+    with pytest.raises(ValueError, match="holds no sketch-body fusion"):
+        build_model(TrainConfig(**{**again2.__dict__, "fusion_from": str(tmp_path / "text_more" / "ckpt.pt")}), slot_values=48)

@@ -200,3 +200,19 @@ def test_a_draw_in_pieces_is_redrawn_and_never_returned_in_pieces(generators, mo
     spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]  # every draw falls apart: the garment is kept
     assert len(draws) == pipeline_module.MAX_GENERATION_ATTEMPTS
     assert len(garment_pieces(spec)) == 1 and set(spec.pattern.panels) == {"skirt_front", "skirt_back"}
+
+
+def test_the_first_draws_are_what_generate_starts_from(generators):
+    from service.pattern.geometry import garment_pieces
+
+    _, bare = generators
+    for seed in range(6):
+        request = GenerationRequest(prompt="a straight skirt with a waistband", seed=seed, steps=4, num_samples=2)
+        draws = bare.first_draws(request)
+        assert len(draws) == 2
+        whole = [d.valid and len(garment_pieces(d.specification)) == 1 for d in draws]
+        if all(whole):  # nothing for generate to redraw: it returns these very patterns
+            served = bare.generate(request)
+            assert [spec_bytes(s) for s in served] == [spec_bytes(d.specification) for d in draws]
+            return
+    pytest.fail("no seed gave two whole, valid first draws")

@@ -6,7 +6,9 @@
 Step 1 trains the whole DiT on text with the caption dropped (-> the empty prompt) 10% of the time.
 Step 2 starts from the step-1 checkpoint, adds the sketch-body fusion and trains only it and the output
 layers of self- and cross-attention in every block; text and sketch are each dropped with probability 0.25.
-Started from a step-2 checkpoint instead, it continues that step 2 (fresh optimizer and schedule).
+Started from a step-2 checkpoint instead, it continues that step 2 (fresh optimizer and schedule); step 1 with
+`init_from` continues an earlier model's step 1 (a step-2 model without its fusion), and step 2 with `fusion_from`
+starts its fusion from an earlier step 2's.
 `out_dir/ckpt.pt` holds model, optimizer, step, config, history and the latent scale; a rerun resumes.
 """
 
@@ -34,7 +36,8 @@ class TrainConfig:
     model_dir: str = "service/models"
     out_dir: str = "runs/dit_text"
     step: int = 1
-    init_from: str = ""  # step 2: the step-1 checkpoint
+    init_from: str = ""  # step 2: the step-1 checkpoint; step 1: an earlier model to continue (fresh optimizer and schedule)
+    fusion_from: str = ""  # step 2: start the sketch-body fusion from this step-2 checkpoint's instead of a new one
     model: str = "DiT-S"
     model_overrides: dict = field(default_factory=dict)
     batch_size: int = 128
@@ -136,22 +139,33 @@ def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed:
 def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float | None, dict | None]:
     """The model of this step, and (for step 2) the latent scale and history of step 1. `slot_values` is the
     width of the data's slot tokens (the auto-encoder's groups x latent_dim), which the model must match."""
-    if cfg.step == 1:
+    if cfg.step == 1 and not cfg.init_from:
         model_cfg = cfg.model_config()
         model_cfg.slot_values = slot_values
         return PatternDiT(model_cfg), None, None
     if not cfg.init_from:
         raise ValueError("step 2 needs init_from: the step-1 checkpoint")
     ckpt = torch.load(cfg.init_from, map_location="cpu", weights_only=False)
-    model = PatternDiT(DiTConfig(**ckpt["model_config"]))
-    model.load_state_dict(ckpt["model"])
+    weights = ckpt["model"]
+    if cfg.step == 1:  # step 1 continued from an earlier model; a step-2 model's fusion is left out of it
+        weights = {k: v for k, v in weights.items() if not k.startswith("fusion.")}
+        model = PatternDiT(DiTConfig(**{**ckpt["model_config"], "with_conditions": False}))
+    else:
+        model = PatternDiT(DiTConfig(**ckpt["model_config"]))
+    model.load_state_dict(weights)
     if model.cfg.slot_values != slot_values:
-        raise ValueError(f"the step-1 checkpoint {cfg.init_from} takes slot tokens of {model.cfg.slot_values} values, "
+        raise ValueError(f"the checkpoint {cfg.init_from} takes slot tokens of {model.cfg.slot_values} values, "
                          f"the auto-encoder in {cfg.model_dir} makes {slot_values}: train step 1 on this auto-encoder first")
-    if not model.cfg.with_conditions:
-        model.add_conditions()  # a step-1 checkpoint: the fusion is new
-    # else a step-2 checkpoint (an earlier step 2, or one rebuilt from an export by `recover.py`): its step 2
-    # continues, with a fresh optimizer and schedule
+    if cfg.step == 2 and not model.cfg.with_conditions:
+        model.add_conditions()  # a step-1 checkpoint: the fusion is new, or the one of `fusion_from`
+        if cfg.fusion_from:
+            donor = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False)["model"]
+            fusion = {k.removeprefix("fusion."): v for k, v in donor.items() if k.startswith("fusion.")}
+            if not fusion:
+                raise ValueError(f"fusion_from: {cfg.fusion_from} holds no sketch-body fusion (a step-1 checkpoint?)")
+            model.fusion.load_state_dict(fusion)
+    # A step-2 checkpoint in step 2 (an earlier step 2, or one rebuilt from an export by `recover.py`): that step 2
+    # continues, with a fresh optimizer and schedule.
     return model, float(ckpt["latent_scale"]), ckpt
 
 
@@ -204,10 +218,10 @@ def train(cfg: TrainConfig) -> dict:
 
     start, running = time.time(), []
     batches = Batches(data, train_rows, cfg, latent_scale, cfg.seed + step)
-    if step == 0 and init_ckpt is not None and init_ckpt["model_config"].get("with_conditions"):
-        # A continued step 2: where it starts from, on this data (the figure the previous run ended with, if the
-        # data was rebuilt the same).
-        print(f"starting model {cfg.init_from}: validation v-MSE {validation_loss(model, batches, val_rows):.4f}")
+    if step == 0 and init_ckpt is not None:
+        # Where a run from an earlier model starts, on this data (for a continued run: the figure the previous run
+        # ended with, if the data was rebuilt the same).
+        print(f"starting model {cfg.init_from}: validation v-MSE {validation_loss(model, batches, val_rows):.4f}", flush=True)
     bar = tqdm(total=cfg.max_steps, initial=step, desc=f"diffusion step {cfg.step}", unit="it")
     model.train()
     minutes = lambda: (elapsed_before + time.time() - start) / 60  # noqa: E731  (a resumed run keeps its clock)

@@ -322,6 +322,15 @@ class PatternGenerator:
             raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
         return [spec for _, spec in best]
 
+    def first_draws(self, request: GenerationRequest) -> list:
+        """The decoded first draw of each sample (`DecodedPattern`: repaired and validated, not yet checked against
+        the request, made one piece or graded): what the denoiser itself gives, for benchmarks."""
+        check_request(request)
+        feeds = self.condition_feeds(request)
+        indices = list(range(request.num_samples))
+        latents = self._latents_for(feeds, request, indices, [0] * len(indices), attempt_guidance(request.guidance, 0))
+        return [self.autoencoder.decode_latent(latent) for latent in latents]
+
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
         """(the decoded pattern of one latent in one piece, graded to `body` when given; whether panels sewn apart
         from the garment were dropped to make it one piece), or None when it is not valid."""
