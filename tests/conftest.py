@@ -63,6 +63,16 @@ def make_skirt_document() -> dict:
     }
 
 
+def with_loose_cuff(document: dict) -> dict:
+    """`document` with a small cuff panel that no stitch joins to the rest: a garment in two pieces."""
+    document["pattern"]["panels"]["sl_right_cuff_f"] = {
+        "translation": [40.0, 100.0, 0.0], "rotation": [0.0, 0.0, 0.0], "label": "arm",
+        "vertices": [[0.0, 0.0], [8.0, 0.0], [8.0, 5.0], [0.0, 5.0]],
+        "edges": [{"endpoints": [k, (k + 1) % 4]} for k in range(4)]}
+    document["pattern"]["panel_order"].append("sl_right_cuff_f")
+    return document
+
+
 @pytest.fixture
 def skirt_document() -> dict:
     return copy.deepcopy(make_skirt_document())

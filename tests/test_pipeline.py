@@ -176,16 +176,13 @@ def test_the_mean_body_given_is_no_grading_at_all(generators):
 
 
 def test_a_draw_in_pieces_is_redrawn_and_never_returned_in_pieces(generators, monkeypatch):
-    from conftest import make_skirt_document
+    from conftest import make_skirt_document, with_loose_cuff
     from service.pattern.geometry import garment_pieces
     from service.pattern.postprocess import DecodedPattern
 
     _, bare = generators
-    document = make_skirt_document()
-    document["pattern"]["panels"]["sl_right_cuff_f"] = {
-        "translation": [40.0, 100.0, 0.0], "rotation": [0.0, 0.0, 0.0], "label": "arm",
-        "vertices": [[0.0, 0.0], [8.0, 0.0], [8.0, 5.0], [0.0, 5.0]], "edges": [{"endpoints": [k, (k + 1) % 4]} for k in range(4)]}
-    in_pieces, whole = parse_specification(document), parse_specification(make_skirt_document())
+    in_pieces = parse_specification(with_loose_cuff(make_skirt_document()))
+    whole = parse_specification(make_skirt_document())
     draws = []
 
     def decode_latent(latent):  # the first draw falls apart, the next comes whole

@@ -2,7 +2,7 @@ import copy
 
 import numpy as np
 
-from conftest import GARMENTCODEDATA, needs_shared_data
+from conftest import GARMENTCODEDATA, needs_shared_data, with_loose_cuff
 from service.inference.autoencoder import PatternAutoEncoderRuntime
 from service.pattern import postprocess
 from service.pattern import representation as rep
@@ -239,12 +239,7 @@ def test_a_panel_in_a_slot_its_bottom_has_none_in_is_dropped_with_its_stitches(s
 
 
 def _with_loose_cuff(skirt_document):
-    skirt_document["pattern"]["panels"]["sl_right_cuff_f"] = {
-        "translation": [40.0, 100.0, 0.0], "rotation": [0.0, 0.0, 0.0], "label": "arm",
-        "vertices": [[0.0, 0.0], [8.0, 0.0], [8.0, 5.0], [0.0, 5.0]],
-        "edges": [{"endpoints": [k, (k + 1) % 4]} for k in range(4)]}
-    skirt_document["pattern"]["panel_order"].append("sl_right_cuff_f")
-    return parse_specification(skirt_document)
+    return parse_specification(with_loose_cuff(skirt_document))
 
 
 def test_a_garment_is_one_piece_and_a_panel_sewn_to_nothing_is_another(skirt_spec, skirt_document):
