@@ -3,6 +3,7 @@
 import io
 import json
 
+import numpy as np
 import pytest
 from PIL import Image
 
@@ -137,7 +138,10 @@ def test_decode_of_an_unknown_field_or_wrong_type_is_422(client):
 
 
 def test_decode_never_returns_a_pattern_that_is_invalid_after_repair(client):
-    response = client.post("/decode", json={"latent": [[-1.0] * 6] * 312})
+    # Codes drawn at random from the grid, one of the few draws whose decoding stays invalid (a cuff of 0.5 cm^2).
+    # (A constant latent, [[-1] * 6] * 312, was one until a panel in a slot its bottom lacks was dropped at decoding.)
+    latent = np.random.default_rng(1).choice([-1.0, -0.5, 0.0, 0.5, 1.0], size=(312, 6)).tolist()
+    response = client.post("/decode", json={"latent": latent})
     found = problems(response)
     assert "not valid even after repair" in response.json()["detail"]
     assert found[0]["where"].startswith("pattern")

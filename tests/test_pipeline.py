@@ -28,7 +28,9 @@ def spec_bytes(spec) -> str:
 
 def test_a_draw_that_is_not_the_garment_asked_for_is_redrawn(generators):
     checked, bare = generators
-    prompt = "A loose hip-length shirt with long sleeves and a hood"
+    # A prompt the denoiser alone still gets wrong in some draws (generator 1.4.0 draws "A loose hip-length shirt
+    # with long sleeves and a hood", this test's prompt until session 17, right at all four seeds).
+    prompt = "a hoodie"
     asked = prompt_attributes(prompt)
     assert asked.hood is True
     misses = {"checked": [], "bare": []}
