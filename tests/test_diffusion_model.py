@@ -18,6 +18,14 @@ def randomized(model):
     return model.eval()
 
 
+def tiny_model(conditions: bool):
+    """A random DiT-Tiny, with the step-2 fusion when `conditions`."""
+    model = PatternDiT(DiT_Tiny())
+    if conditions:
+        model.add_conditions()
+    return randomized(model)
+
+
 def inputs(batch=2, tokens=5, conditions=False):
     g = torch.Generator().manual_seed(1)
     args = [torch.randn(batch, 39, 48, generator=g), torch.tensor([10, 900][:batch]), torch.randn(batch, tokens, 384, generator=g),
@@ -95,10 +103,7 @@ def test_torch_and_onnx_sample_the_same_latent(tmp_path, conditions):
     pytest.importorskip("onnx")
     from model_export.diffusion.export import export_split_denoiser, sampler_parity
 
-    model = PatternDiT(DiT_Tiny())
-    if conditions:
-        model.add_conditions()
-    model = randomized(model)
+    model = tiny_model(conditions)
     names = export_split_denoiser(model, tmp_path)
     assert sampler_parity(model, tmp_path, names, steps=6) < 1e-3
 
@@ -110,10 +115,7 @@ def test_the_split_graphs_compute_what_the_whole_graph_did(tmp_path, conditions)
     from model_export.diffusion.split import split_denoiser
     from service.inference.pipeline import DenoiserSessions
 
-    model = PatternDiT(DiT_Tiny())
-    if conditions:
-        model.add_conditions()
-    model = randomized(model)
+    model = tiny_model(conditions)
     export_denoiser(model, tmp_path / "whole.onnx")
     io = split_denoiser(tmp_path / "whole.onnx", tmp_path / CONTEXT_FILE, tmp_path / DENOISER_FILE)
     assert io["step_inputs"][:2] == ["latent", "timestep"] and io["step_outputs"] == ["v"]
@@ -179,10 +181,7 @@ def test_a_lost_checkpoint_is_rebuilt_exactly_from_the_installed_export(tmp_path
     from service.inference.models import set_model_entry
     from service.inference.pipeline import DIFFUSION
 
-    model = PatternDiT(DiT_Tiny())
-    if conditions:
-        model.add_conditions()
-    model = randomized(model)
+    model = tiny_model(conditions)
     export_split_denoiser(model, tmp_path)
     set_model_entry(DIFFUSION, {"name": DIFFUSION, "version": "1.0.0", "model_config": model.cfg.to_dict(), "latent_scale": 0.9,
                                 "files": split_files(tmp_path)}, tmp_path)

@@ -345,9 +345,10 @@ class PatternGenerator:
         spec = decoded.specification
         # The denoiser can draw a cuff without its sleeve or a gore outside the ring: no GarmentCode garment has
         # panels sewn to nothing (`garment_pieces`), and they would fall off in simulation, so they go.
-        trimmed = len(garment_pieces(spec)) > 1
+        pieces = garment_pieces(spec)
+        trimmed = len(pieces) > 1
         if trimmed:
-            spec = main_piece(spec)
+            spec = main_piece(spec, pieces=pieces)
         if body is None:
             return spec, trimmed
         graded = grade_pattern(spec, self.mean_body, body)

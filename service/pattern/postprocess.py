@@ -464,10 +464,11 @@ def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
     return DecodedPattern(spec, validate_specification(spec), repairs)
 
 
-def main_piece(spec: Specification, repairs: list[str] | None = None) -> Specification:
-    """The pattern without the pieces that are sewn apart from its largest one (`geometry.garment_pieces`): the
-    panels of the smaller pieces go, with their stitches and their places in the panel order."""
-    pieces = geometry.garment_pieces(spec)
+def main_piece(spec: Specification, repairs: list[str] | None = None, pieces: list[list[str]] | None = None) -> Specification:
+    """The pattern without the pieces that are sewn apart from its largest one (`geometry.garment_pieces`, or
+    `pieces` where the caller has them): the panels of the smaller pieces go, with their stitches and their places
+    in the panel order."""
+    pieces = geometry.garment_pieces(spec) if pieces is None else pieces
     if len(pieces) <= 1:
         return spec
     kept = set(pieces[0])
