@@ -51,6 +51,7 @@ def export_denoiser(model: PatternDiT, path: str | Path) -> list[str]:
     dynamic = {name: {0: "batch"} for name in names + ["v"]}
     dynamic["text_features"][1] = "tokens"
     dynamic["text_mask"][1] = "tokens"
+    torch.backends.mha.set_fastpath_enabled(False)  # every export traces the plain attention path
     with torch.no_grad():
         torch.onnx.export(model, example_inputs(model), str(path), input_names=names, output_names=["v"],
                           dynamic_axes=dynamic, opset_version=17, dynamo=False)
@@ -142,7 +143,6 @@ def split_installed(model_dir: str | Path = MODEL_DIR, version: str | None = Non
 
 def export_diffusion(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", metrics: dict | None = None) -> dict:
     model, ckpt = load_checkpoint(ckpt_path)
-    torch.backends.mha.set_fastpath_enabled(False)
     names = export_split_denoiser(model, model_dir)
     parity = sampler_parity(model, model_dir, names)
     cfg = ckpt["config"]

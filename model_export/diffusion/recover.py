@@ -8,7 +8,7 @@ parameters are all distinct random values and matching the two exports' initiali
 exporter names anonymous tensors deterministically for the same code and torch). The rebuilt model is then checked
 against the installed graphs through the sampler, so a mismatch cannot pass unnoticed.
 
-    sewingldm export diffusion --recover runs/dit3_cond/ckpt.pt   # from service/models (or --model-dir)
+    sewingldm export diffusion --recover-to runs/dit2_cond_recovered.pt   # from service/models (or --model-dir)
 """
 
 from __future__ import annotations
@@ -65,7 +65,6 @@ def initializer_map(cfg: DiTConfig, seed: int = 0) -> dict[str, tuple[str, str]]
             p.copy_(torch.randn(p.shape, generator=generator))
     parameters = {name: p.detach().numpy() for name, p in model.named_parameters()}
     with tempfile.TemporaryDirectory() as tmp:
-        torch.backends.mha.set_fastpath_enabled(False)
         export_split_denoiser(model, tmp)
         exported = graph_initializers(tmp)
     by_size: dict[int, list[str]] = {}

@@ -137,8 +137,9 @@ def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed:
 
 
 def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float | None, dict | None]:
-    """The model of this step, and (for step 2) the latent scale and history of step 1. `slot_values` is the
-    width of the data's slot tokens (the auto-encoder's groups x latent_dim), which the model must match."""
+    """The model of this step, and, when it starts from `init_from`, that checkpoint's latent scale and the
+    checkpoint itself (None, None for a new step 1). `slot_values` is the width of the data's slot tokens (the
+    auto-encoder's groups x latent_dim), which the model must match."""
     if cfg.step == 1 and not cfg.init_from:
         model_cfg = cfg.model_config()
         model_cfg.slot_values = slot_values
@@ -180,8 +181,8 @@ def train(cfg: TrainConfig) -> dict:
     if len(val_rows) == 0:  # tiny sets (tests): validate on the training rows
         val_rows = train_rows[: max(1, len(train_rows) // 4)]
 
-    model, step1_scale, init_ckpt = build_model(cfg, data.latents.shape[-1])
-    latent_scale = step1_scale or float(data.latents[train_rows].std())
+    model, init_scale, init_ckpt = build_model(cfg, data.latents.shape[-1])
+    latent_scale = init_scale or float(data.latents[train_rows].std())
     params = model.parameters() if cfg.step == 1 else model.step2_parameters()
     if cfg.step == 2:
         for p in model.parameters():

@@ -94,5 +94,7 @@ def garment_pieces(spec) -> list[list[str]]:
     pieces: dict[str, list[str]] = {}
     for name in panels:
         pieces.setdefault(root(name), []).append(name)
+    if len(pieces) <= 1:  # the common case, on every draw: no outline needs sampling to rank one piece
+        return list(pieces.values())
     area = lambda piece: sum(abs(polygon_area(outline(panels[name]))) for name in piece)  # noqa: E731
     return sorted(pieces.values(), key=area, reverse=True)
