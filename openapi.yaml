@@ -276,7 +276,7 @@ paths:
       tags:
       - patterns
       summary: Decode
-      description: A latent -> a repaired, valid pattern; a pattern still invalid
+      description: A latent -> a repaired, valid pattern in one piece; one still invalid
         after repair is never returned (422, its problems).
       operationId: decode_decode_post
       security:

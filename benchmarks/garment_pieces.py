@@ -4,7 +4,7 @@
 
 For the first `--limit` validation samples, prompts their caption (as `evaluate generate --conditions text,body`)
 and counts, of the denoiser's first draws (decoded and repaired, before the pipeline's checks), those that are not
-valid, those valid but in more than one piece (panels sewn to nothing, or groups sewn only among themselves: they
+valid, those valid but decoded in more than one piece (panels sewn to nothing, or groups sewn only among themselves: they
 would fall off the body in simulation), and how many panels lie outside the largest piece. Then the same requests
 through `PatternGenerator.generate`, as served: every pattern it returns must be one piece.
 """
@@ -48,11 +48,9 @@ def main() -> int:
         draw = generator.first_draws(request)[0]
         if not draw.valid:
             invalid += 1
-        else:
-            pieces = garment_pieces(draw.specification)
-            if len(pieces) > 1:
-                apart += 1
-                loose_panels.append(sum(len(p) for p in pieces[1:]))
+        elif draw.apart:  # the decoder made it one piece: these are the panels it dropped
+            apart += 1
+            loose_panels.append(len(draw.apart))
         try:
             served = generator.generate(request)[0]
         except GenerationFailed:

@@ -180,36 +180,34 @@ def test_the_mean_body_given_is_no_grading_at_all(generators):
 def test_a_draw_in_pieces_is_redrawn_and_never_returned_in_pieces(generators, monkeypatch):
     from conftest import make_skirt_document, with_loose_cuff
     from service.pattern.geometry import garment_pieces
-    from service.pattern.postprocess import DecodedPattern
+    from service.pattern.postprocess import DecodedPattern, in_one_piece
 
     _, bare = generators
     in_pieces = parse_specification(with_loose_cuff(make_skirt_document()))
     whole = parse_specification(make_skirt_document())
     draws = []
 
-    def decode_latent(latent):  # the first draw falls apart, the next comes whole
+    def decode_latent(latent):  # the first draw falls apart (and is decoded as its main piece), the next comes whole
         draws.append(latent)
-        return DecodedPattern(in_pieces if len(draws) == 1 else whole)
+        return in_one_piece(DecodedPattern(in_pieces if len(draws) == 1 else whole))
 
     monkeypatch.setattr(bare.autoencoder, "decode_latent", decode_latent)
     spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]
     assert len(draws) == 2 and spec_bytes(spec) == spec_bytes(whole)
     draws.clear()
-    monkeypatch.setattr(bare.autoencoder, "decode_latent", lambda latent: draws.append(latent) or DecodedPattern(in_pieces))
+    monkeypatch.setattr(bare.autoencoder, "decode_latent", lambda latent: draws.append(latent) or in_one_piece(DecodedPattern(in_pieces)))
     spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]  # every draw falls apart: the garment is kept
     assert len(draws) == pipeline_module.MAX_GENERATION_ATTEMPTS
     assert len(garment_pieces(spec)) == 1 and set(spec.pattern.panels) == {"skirt_front", "skirt_back"}
 
 
 def test_the_first_draws_are_what_generate_starts_from(generators):
-    from service.pattern.geometry import garment_pieces
-
     _, bare = generators
     for seed in range(6):
         request = GenerationRequest(prompt="a straight skirt with a waistband", seed=seed, steps=4, num_samples=2)
         draws = bare.first_draws(request)
         assert len(draws) == 2
-        whole = [d.valid and len(garment_pieces(d.specification)) == 1 for d in draws]
+        whole = [d.valid and not d.apart for d in draws]
         if all(whole):  # nothing for generate to redraw: it returns these very patterns
             served = bare.generate(request)
             assert [spec_bytes(s) for s in served] == [spec_bytes(d.specification) for d in draws]

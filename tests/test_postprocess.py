@@ -64,9 +64,12 @@ def test_a_panel_of_two_edges_is_dropped_and_nothing_left_is_reported(skirt_spec
 
 
 def _darted_front(skirt_document, vertices):
-    """The skirt document with its front replaced by an outline of straight edges through `vertices` (no stitches)."""
+    """The skirt's front alone, its outline replaced by straight edges through `vertices`. The back goes with the
+    stitches: two panels sewn to nothing would be two pieces, and decoding keeps only the larger."""
     front = skirt_document["pattern"]["panels"]["skirt_front"]
     front.update(vertices=vertices, edges=[{"endpoints": [k, (k + 1) % len(vertices)]} for k in range(len(vertices))])
+    skirt_document["pattern"]["panels"].pop("skirt_back", None)
+    skirt_document["pattern"]["panel_order"] = ["skirt_front"]
     skirt_document["pattern"]["stitches"] = []
     return parse_specification(skirt_document)
 
@@ -264,6 +267,16 @@ def test_the_main_piece_keeps_the_garment_and_drops_what_is_sewn_apart(skirt_spe
     assert kept.pattern.stitches[1][2] == "right_wrong"
     assert not validate_specification(kept)
     assert repairs == ["dropped 1 panels sewn apart from the garment: sl_right_cuff_f"]
+
+
+def test_a_decoded_pattern_comes_in_one_piece(skirt_spec, skirt_document):
+    # A decoder's cuff with no sleeve to sew it to: decoding drops it, says so, and names it.
+    decoded = decode_and_validate(rep.encode_pattern(_with_loose_cuff(skirt_document)).edge_features)
+    assert decoded.valid and decoded.apart == ["sl_right_cuff_f"]
+    assert set(decoded.specification.pattern.panels) == {"skirt_front", "skirt_back"}
+    assert "dropped 1 panels sewn apart from the garment: sl_right_cuff_f" in decoded.repairs
+    whole = decode_and_validate(rep.encode_pattern(skirt_spec).edge_features)
+    assert whole.valid and whole.apart == [] and set(whole.specification.pattern.panels) == {"skirt_front", "skirt_back"}
 
 
 @needs_shared_data

@@ -323,8 +323,9 @@ class PatternGenerator:
         return [spec for _, spec in best]
 
     def first_draws(self, request: GenerationRequest) -> list:
-        """The decoded first draw of each sample (`DecodedPattern`: repaired and validated, not yet checked against
-        the request, made one piece or graded): what the denoiser itself gives, for benchmarks."""
+        """The decoded first draw of each sample (`DecodedPattern`: repaired, validated and made one piece, its
+        `apart` naming the panels that were not; not yet checked against the request or graded): what the denoiser
+        itself gives, for benchmarks."""
         check_request(request)
         feeds = self.condition_feeds(request)
         indices = list(range(request.num_samples))
@@ -332,26 +333,18 @@ class PatternGenerator:
         return [self.autoencoder.decode_latent(latent) for latent in latents]
 
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
-        """(the decoded pattern of one latent in one piece, graded to `body` when given; whether panels sewn apart
-        from the garment were dropped to make it one piece), or None when it is not valid."""
-        from ..pattern.geometry import garment_pieces
+        """(the decoded pattern of one latent, in one piece and graded to `body` when given; whether panels sewn
+        apart from the garment were dropped to make it one piece), or None when it is not valid."""
         from ..pattern.grading import grade_pattern
-        from ..pattern.postprocess import main_piece
         from ..pattern.validation import validate_specification
 
         decoded = self.autoencoder.decode_latent(latent)
         if not decoded.valid:
             return None
-        spec = decoded.specification
-        # The denoiser can draw a cuff without its sleeve or a gore outside the ring: no GarmentCode garment has
-        # panels sewn to nothing (`garment_pieces`), and they would fall off in simulation, so they go.
-        pieces = garment_pieces(spec)
-        trimmed = len(pieces) > 1
-        if trimmed:
-            spec = main_piece(spec, pieces=pieces)
+        trimmed = bool(decoded.apart)
         if body is None:
-            return spec, trimmed
-        graded = grade_pattern(spec, self.mean_body, body)
+            return decoded.specification, trimmed
+        graded = grade_pattern(decoded.specification, self.mean_body, body)
         return None if validate_specification(graded) else (graded, trimmed)
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:

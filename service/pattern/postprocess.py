@@ -4,8 +4,8 @@ A decoder predicts every edge row independently, so its output is only approxima
 loops do not quite close, a panel's edges disagree slightly on its placement, an arc's radius can be
 shorter than half its chord, a stitched edge can lack a partner, and a few cm of error can fold an
 outline over itself (a dart leg across the waistline). `repair_edge_features` fixes these in the
-tensor (raw units), and `decode_and_validate` decodes the result and validates it; whatever stays
-invalid is reported, never returned as if fine.
+tensor (raw units), and `decode_and_validate` decodes the result, validates it, and drops panels sewn apart from the
+garment (`main_piece`); whatever stays invalid is reported, never returned as if fine.
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ class DecodedPattern:
     specification: Specification | None
     problems: list[Problem] = field(default_factory=list)
     repairs: list[str] = field(default_factory=list)
+    apart: list[str] = field(default_factory=list)  # the panels dropped for being sewn apart from the garment
 
     @property
     def valid(self) -> bool:
@@ -454,14 +455,30 @@ def decode_and_validate(edge_features: np.ndarray) -> DecodedPattern:
                 return DecodedPattern(None, [Problem("pattern", "the decoder produced no panel")], repairs)
     problems = validate_specification(spec)
     folded = sorted({slot_of(p.where.removeprefix("pattern.panels.")) for p in problems if p.what.startswith(FOLDED_OUTLINE)})
-    if not folded:
-        return DecodedPattern(spec, problems, repairs)
-    f = repaired.reshape(rep.NUM_SLOTS, -1, rep.NUM_FEATURES)
-    for slot in folded:
-        count = int((f[slot, :, rep.EDGE_MASK] > 0).sum())
-        f[slot, :count] = untangle_outline(f[slot, :count], repairs, f"slot {slot}")
-    spec = rep.decode_pattern(f.reshape(-1, rep.NUM_FEATURES))
-    return DecodedPattern(spec, validate_specification(spec), repairs)
+    if folded:
+        f = repaired.reshape(rep.NUM_SLOTS, -1, rep.NUM_FEATURES)
+        for slot in folded:
+            count = int((f[slot, :, rep.EDGE_MASK] > 0).sum())
+            f[slot, :count] = untangle_outline(f[slot, :count], repairs, f"slot {slot}")
+        spec = rep.decode_pattern(f.reshape(-1, rep.NUM_FEATURES))
+        problems = validate_specification(spec)
+    return in_one_piece(DecodedPattern(spec, problems, repairs))
+
+
+def in_one_piece(decoded: DecodedPattern) -> DecodedPattern:
+    """A valid decoded pattern without the panels sewn apart from its largest piece. A decoder can draw a cuff
+    without its sleeve or a gore outside the ring; no GarmentCode garment has panels sewn to nothing (all 2,761
+    shared ones are one piece), and in simulation they would fall off the body. An invalid pattern is left as it is:
+    it is not returned, and its problems are reported on the panels the decoder drew."""
+    if not decoded.valid:
+        return decoded
+    spec = decoded.specification
+    pieces = geometry.garment_pieces(spec)
+    if len(pieces) <= 1:
+        return decoded
+    whole = main_piece(spec, decoded.repairs, pieces)
+    apart = sorted(n for piece in pieces[1:] for n in piece)
+    return DecodedPattern(whole, validate_specification(whole), decoded.repairs, apart)
 
 
 def main_piece(spec: Specification, repairs: list[str] | None = None, pieces: list[list[str]] | None = None) -> Specification:

@@ -51,7 +51,7 @@ async def encode(specification: Annotated[Specification, SPECIFICATION_BODY], au
 )
 async def decode(body: DecodeRequest, preview: Annotated[PreviewOptions, Depends(preview_options)],
                  autoencoder: Autoencoder, admission: AdmissionControl, deadline: Deadline) -> Response:
-    """A latent -> a repaired, valid pattern; a pattern still invalid after repair is never returned (422, its problems)."""
+    """A latent -> a repaired, valid pattern in one piece; one still invalid after repair is never returned (422, its problems)."""
     content = await admission.run(deadline, decode_latent, autoencoder, body.latent, preview)
     return pattern_response(content, preview)
 
