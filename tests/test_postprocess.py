@@ -229,6 +229,47 @@ def test_a_stitch_whose_decoded_tags_disagree_by_centimetres_is_kept(skirt_spec)
     assert not any("without a partner" in r for r in decoded.repairs)
 
 
+def _seams(features):
+    """The skirt's stitched rows, as its two seams: [(front row, back row), ...]."""
+    stitched = np.nonzero(features[:, rep.STITCH_MASK] > 0)[0]
+    pairs = [tuple(int(stitched[k]) for k in pair) for pair in rep.pair_stitched_edges(features[stitched, rep.STITCH_TAG])]
+    assert len(pairs) == 2 and all(a // rep.MAX_EDGES == 24 and b // rep.MAX_EDGES == 25 for a, b in pairs)
+    return stitched, pairs
+
+
+def test_panels_sewn_apart_are_sewn_back_by_exchanging_partners_or_pairing_free_edges(skirt_spec):
+    # The godet case: each panel's two side edges paired with each other, so the skirt falls apart in two.
+    features = rep.encode_pattern(skirt_spec).edge_features.copy()
+    stitched, seams = _seams(features)
+    (front_a, back_a), (front_b, back_b) = seams
+    cost = rep.stitch_pair_costs(features[stitched, rep.STITCH_TAG], postprocess._edge_midpoints(features, stitched),
+                                 postprocess.STITCH_GEOMETRY_WEIGHT)
+    repairs = []
+    joined = postprocess._joining_pieces(features, stitched, cost, [(front_a, front_b), (back_a, back_b)], repairs)
+    assert sorted(joined) == sorted(seams) and len(repairs) == 1 and "sewed" in repairs[0]
+    # No pairs at all: one seam is enough to make the skirt one piece; the other edges stay free.
+    repairs = []
+    joined = postprocess._joining_pieces(features, stitched, cost, [], repairs)
+    assert len(joined) == 1 and joined[0] in seams
+    # Already one piece: nothing changes.
+    assert postprocess._joining_pieces(features, stitched, cost, seams[:1], []) == seams[:1]
+
+
+def test_a_seam_whose_one_edge_the_decoder_did_not_flag_is_sewn_where_the_tag_points(skirt_spec):
+    features = rep.encode_pattern(skirt_spec).edge_features.copy()
+    _, ((front_a, back_a), (front_b, back_b)) = _seams(features)
+    features[[back_a, front_b, back_b], rep.STITCH_MASK] = -1.0  # of the two seams only one edge reads as stitched
+    decoded = decode_and_validate(features)
+    assert decoded.valid and decoded.apart == [], decoded.problems
+    (stitch,) = decoded.specification.pattern.stitches
+    assert {(side.panel, side.edge) for side in stitch[:2]} == {("skirt_front", skirt_spec.pattern.stitches[0][0].edge),
+                                                                 ("skirt_back", skirt_spec.pattern.stitches[0][1].edge)}
+    assert any("sewed panels apart from the garment back to it" in r for r in decoded.repairs), decoded.repairs
+    features[front_a, rep.STITCH_TAG] += [0.0, 0.0, 10.0]  # the tag puts the partner 20 cm off: not sewn, dropped
+    decoded = decode_and_validate(features)
+    assert decoded.valid and len(decoded.apart) == 1 and decoded.specification.pattern.stitches == []
+
+
 def test_a_panel_in_a_slot_its_bottom_has_none_in_is_dropped_with_its_stitches(skirt_spec):
     features = rep.encode_pattern(skirt_spec).edge_features.copy().reshape(rep.NUM_SLOTS, rep.MAX_EDGES, rep.NUM_FEATURES)
     extra = 37  # bottom slot 13: with the skirt's two panels it reads as pants, which have 12 bottom slots

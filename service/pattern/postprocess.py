@@ -30,6 +30,12 @@ from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, s
 # 112 wrong pairs among 8,252 stitches against 63 (docs/results.md, session 9).
 STITCH_GEOMETRY_WEIGHT = 0.25
 MAX_STITCH_COST_CM = 30.0
+# Two edges that the decoder flags as stitched but that the pairing left without a partner are sewn together, when
+# that joins panels sewn apart from the garment, up to this cost (`_joining_pieces`).
+JOIN_MAX_COST_CM = 60.0
+# An edge left without a partner is sewn to an unflagged edge of another piece whose midpoint lies within this of
+# where the edge's tag puts its partner's.
+SEW_UNFLAGGED_MAX_CM = 10.0
 
 
 @dataclass
@@ -399,17 +405,17 @@ def _edge_midpoints(f: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 
 def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
-    """Pair stitched edges mutually by their tags and positions; give each pair one tag and one reverse flag;
-    free the rest."""
+    """Pair stitched edges mutually by their tags and positions, sewing panels left apart back to the garment where
+    the tags allow (`_joining_pieces`); give each pair one tag and one reverse flag; free the rest."""
     stitched = np.nonzero((f[:, rep.EDGE_MASK] > 0) & (f[:, rep.STITCH_MASK] > 0))[0]
     f[f[:, rep.EDGE_MASK] < 0, rep.STITCH_MASK] = -1.0
     paired = np.zeros(len(f), dtype=bool)
-    pairs = rep.pair_stitched_edges(f[stitched, rep.STITCH_TAG], _edge_midpoints(f, stitched), STITCH_GEOMETRY_WEIGHT,
-                                    MAX_STITCH_COST_CM)
-    pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)  # (P, 2)
-    a, b = stitched[pairs[:, 0]], stitched[pairs[:, 1]]  # (P,) rows of each pair's two edges
-    tag = (f[a, rep.STITCH_TAG] + f[b, rep.STITCH_TAG]) / 2  # (P', 3)
-    reverse = np.where(f[a, rep.STITCH_REVERSE] + f[b, rep.STITCH_REVERSE] > 0, 1.0, -1.0)  # (P',)
+    cost = rep.stitch_pair_costs(f[stitched, rep.STITCH_TAG], _edge_midpoints(f, stitched), STITCH_GEOMETRY_WEIGHT)
+    pairs = [(int(stitched[i]), int(stitched[j])) for i, j in rep.pair_by_cost(cost, MAX_STITCH_COST_CM)]
+    pairs = np.array(_joining_pieces(f, stitched, cost, pairs, repairs), dtype=np.int64).reshape(-1, 2)  # (P, 2)
+    a, b = pairs[:, 0], pairs[:, 1]  # (P,) rows of each pair's two edges
+    tag = (f[a, rep.STITCH_TAG] + f[b, rep.STITCH_TAG]) / 2  # (P, 3)
+    reverse = np.where(f[a, rep.STITCH_REVERSE] + f[b, rep.STITCH_REVERSE] > 0, 1.0, -1.0)  # (P,)
     for rows in (a, b):
         f[rows, rep.STITCH_TAG] = tag
         f[rows, rep.STITCH_REVERSE] = reverse
@@ -421,6 +427,85 @@ def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
     free = f[:, rep.STITCH_MASK] < 0
     f[free, rep.STITCH_TAG] = 0.0
     f[free, rep.STITCH_REVERSE] = -1.0
+
+
+def _pieces_of(slots: np.ndarray, pairs: list[tuple[int, int]], max_edges: int) -> dict[int, int]:
+    """The piece (a root slot) of each of the given panel slots when the edges (rows) of the given pairs are sewn."""
+    parent = {int(s): int(s) for s in slots}
+
+    def root(s: int) -> int:
+        while parent[s] != s:
+            parent[s] = parent[parent[s]]
+            s = parent[s]
+        return s
+
+    for i, j in pairs:
+        parent[root(i // max_edges)] = root(j // max_edges)
+    return {s: root(s) for s in parent}
+
+
+def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs: list[tuple[int, int]],
+                    repairs: list[str]) -> list[tuple[int, int]]:
+    """The pairs of stitched edges (rows of (R, 29) features; `cost` over the flagged rows `stitched`), changed so
+    that panels the pairing left sewn apart from the garment are sewn to it, where the decoder's output allows.
+
+    No GarmentCode garment has a panel sewn to nothing, but a decoder's tags can pair a godet's two sides with each
+    other and the slit's two sides with each other (all four tags lie close together), leave the two edges of a
+    seam further apart than a pair may be (`MAX_STITCH_COST_CM`), or miss the flag of one edge of a seam. While the
+    panels are in several pieces, the move that joins pieces at the least cost is made: pairing two edges left
+    without a partner in different pieces (up to `JOIN_MAX_COST_CM`), exchanging the partners of two pairs in
+    different pieces (each new pair within `MAX_STITCH_COST_CM`; the added cost counts), or sewing an edge left
+    without a partner to the unflagged edge of another piece whose midpoint lies where its tag puts its partner's
+    (within `SEW_UNFLAGGED_MAX_CM`; that edge takes its tag and reverse flag). `f` changes only in those edges."""
+    max_edges = f.shape[0] // rep.NUM_SLOTS
+    index = {int(r): k for k, r in enumerate(stitched)}  # row -> its row and column in `cost`
+    edges = np.nonzero(f[:, rep.EDGE_MASK] > 0)[0]
+    midpoints = _edge_midpoints(f, edges)  # (n, 3)
+    unflagged = np.array([r not in index for r in edges])  # (n,)
+    piece = _pieces_of(np.unique(edges // max_edges), pairs, max_edges)
+    joins = 0
+    while len(set(piece.values())) > 1:
+        moves: list[tuple[float, list[tuple[int, int]], list[tuple[int, int]]]] = []  # (cost, pairs out, pairs in)
+        taken = {r for pair in pairs for r in pair}
+        free = [int(r) for r in stitched if r not in taken]
+        for x, u in enumerate(free):
+            for v in free[x + 1:]:
+                c = float(cost[index[u], index[v]])
+                if piece[u // max_edges] != piece[v // max_edges] and c <= JOIN_MAX_COST_CM:
+                    moves.append((c, [], [(u, v)]))
+        for x, (a, b) in enumerate(pairs):
+            for c, d in pairs[x + 1:]:
+                if piece[a // max_edges] == piece[c // max_edges]:
+                    continue  # both pairs in one piece: exchanging their partners joins nothing
+                for p, q in (((a, c), (b, d)), ((a, d), (b, c))):
+                    new = [float(cost[index[i], index[j]]) for i, j in (p, q)]
+                    if max(new) <= MAX_STITCH_COST_CM:
+                        old = cost[index[a], index[b]] + cost[index[c], index[d]]
+                        moves.append((sum(new) - float(old), [(a, b), (c, d)], [p, q]))
+        open_edges = unflagged & np.array([r not in taken for r in edges])  # (n,)
+        for u in free:
+            partner = 2 * f[u, rep.STITCH_TAG] - midpoints[np.searchsorted(edges, u)]  # (3,) where its partner's is
+            miss = np.linalg.norm(midpoints - partner, axis=1)  # (n,)
+            for k in np.nonzero(open_edges & (miss <= SEW_UNFLAGGED_MAX_CM))[0]:
+                if piece[edges[k] // max_edges] != piece[u // max_edges]:
+                    moves.append((float(miss[k]), [], [(u, int(edges[k]))]))
+        count = len(set(piece.values()))
+        for _, out, into in sorted(moves, key=lambda move: move[0]):
+            after = [pair for pair in pairs if pair not in out] + into
+            joined = _pieces_of(np.unique(edges // max_edges), after, max_edges)
+            if len(set(joined.values())) < count:  # exchanging partners can split a piece as it joins two
+                for u, w in into:
+                    if w not in index:  # an unflagged edge sewn to a flagged one: the flagged edge's stitch
+                        f[w, rep.STITCH_MASK] = 1.0
+                        f[w, rep.STITCH_TAG] = f[u, rep.STITCH_TAG]
+                        f[w, rep.STITCH_REVERSE] = f[u, rep.STITCH_REVERSE]
+                pairs, piece, joins = after, joined, joins + 1
+                break
+        else:
+            break
+    if joins:
+        repairs.append(f"sewed panels apart from the garment back to it ({joins} pairings changed)")
+    return pairs
 
 
 def _drop_slot(f: np.ndarray, slot: int, repairs: list[str], reason: str) -> None:

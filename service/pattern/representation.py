@@ -227,18 +227,14 @@ def _edge_dict(row: list[float], curve_type: str, start_index: int, end_index: i
     return edge
 
 
-def pair_stitched_edges(tags: np.ndarray, midpoints: np.ndarray | None = None, geometry_weight: float = 0.0,
-                        max_cost: float = np.inf) -> list[tuple[int, int]]:
-    """Pair stitched edges (m, 3) by their tags: mutual nearest neighbours first, then the closest remaining pairs;
-    pairs that cost more than `max_cost` are not formed.
+def stitch_pair_costs(tags: np.ndarray, midpoints: np.ndarray | None = None, geometry_weight: float = 0.0) -> np.ndarray:
+    """The cost (m, m) of sewing each two of m stitched edges together, from their tags (m, 3) and, with a
+    `geometry_weight`, their 3D midpoints (m, 3); the diagonal is infinite.
 
     The cost of a pair is the distance of its two tags. A tag is the mean of both stitched edges' 3D endpoints, so
-    with the edges' own 3D midpoints (m, 3) a pair's tags should also lie at the mean of its two midpoints:
+    with the edges' own 3D midpoints a pair's tags should also lie at the mean of its two midpoints:
     `geometry_weight` adds that disagreement (cm, both tags summed). Exact tags (a specification's) cost 0 either way.
     """
-    m = len(tags)
-    if m < 2:
-        return []
     # The norm column by column: the same sums in the same order as np.linalg.norm(..., axis=-1), without
     # its reduction over a length-3 axis (four times the time at m ~ 60).
     distance = np.sqrt(sum((t[:, None] - t[None, :]) ** 2 for t in tags.T))  # (m, m)
@@ -249,6 +245,22 @@ def pair_stitched_edges(tags: np.ndarray, midpoints: np.ndarray | None = None, g
         miss = np.sqrt(sum((u[:, None] - c[None, :]) ** 2 for u, c in zip(partner.T, midpoints.T)))  # (m, m)
         distance = distance + geometry_weight * (miss + miss.T) / 2
     np.fill_diagonal(distance, np.inf)
+    return distance
+
+
+def pair_stitched_edges(tags: np.ndarray, midpoints: np.ndarray | None = None, geometry_weight: float = 0.0,
+                        max_cost: float = np.inf) -> list[tuple[int, int]]:
+    """Pair stitched edges (m, 3) by their tags (`stitch_pair_costs`): mutual nearest neighbours first, then the
+    closest remaining pairs; pairs that cost more than `max_cost` are not formed."""
+    return pair_by_cost(stitch_pair_costs(tags, midpoints, geometry_weight), max_cost)
+
+
+def pair_by_cost(distance: np.ndarray, max_cost: float = np.inf) -> list[tuple[int, int]]:
+    """Pairs (i < j) of m items from their (m, m) costs with an infinite diagonal: mutual nearest neighbours first,
+    then the closest remaining pairs; pairs that cost more than `max_cost` are not formed."""
+    m = len(distance)
+    if m < 2:
+        return []
     nearest = distance.argmin(axis=1)  # (m,)
     mutual = nearest[nearest] == np.arange(m)
     pairs = [(int(i), int(nearest[i])) for i in np.nonzero(mutual)[0] if i < nearest[i]]
