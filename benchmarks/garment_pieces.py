@@ -3,10 +3,11 @@
     python benchmarks/garment_pieces.py [--data ../shared/data/garmentcodedata] [--limit 100] [--model-dir DIR]
 
 For the first `--limit` validation samples, prompts their caption (as `evaluate generate --conditions text,body`)
-and counts, of the denoiser's first draws (decoded and repaired, before the pipeline's checks), those that are not
-valid, those valid but decoded in more than one piece (panels sewn to nothing, or groups sewn only among themselves: they
-would fall off the body in simulation), and how many panels lie outside the largest piece. Then the same requests
-through `PatternGenerator.generate`, as served: every pattern it returns must be one piece.
+and counts, of the denoiser's first draws (decoded and repaired, before the pipeline's checks): those that are not
+valid; those whose loose panels decoding sewed back to the garment; those still decoded in more than one piece
+(panels sewn to nothing, or groups sewn only among themselves: they would fall off the body in simulation), whose
+smaller pieces decoding dropped, and how many panels those held. Then the same requests through
+`PatternGenerator.generate`, as served: every pattern it returns must be one piece.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def main() -> int:
     samples = validation[: args.limit]
     conditions = tuple(args.conditions.split(","))
     generator = PatternGenerator(args.model_dir, threads=2)
-    invalid = apart = 0
+    invalid = apart = rejoined = 0
     loose_panels: list[int] = []
     served_apart = failed = 0
     start = time.perf_counter()
@@ -48,9 +49,11 @@ def main() -> int:
         draw = generator.first_draws(request)[0]
         if not draw.valid:
             invalid += 1
-        elif draw.apart:  # the decoder made it one piece: these are the panels it dropped
+        elif draw.apart:  # decoding made it one piece: these are the panels it dropped
             apart += 1
             loose_panels.append(len(draw.apart))
+        elif draw.rejoined:  # decoding sewed its loose panels back
+            rejoined += 1
         try:
             served = generator.generate(request)[0]
         except GenerationFailed:
@@ -59,8 +62,9 @@ def main() -> int:
         served_apart += len(garment_pieces(served)) > 1
     n = len(samples)
     print(f"{generator.denoiser.entry['version']} ({args.conditions}), {n} validation prompts: first draws "
-          f"{invalid} invalid, {apart} ({100 * apart / n:.0f}%) in pieces, {np.mean(loose_panels) if loose_panels else 0:.1f} "
-          f"panels apart on average; served: {served_apart} in pieces, {failed} failed; {time.perf_counter() - start:.0f} s")
+          f"{invalid} invalid, {rejoined} ({100 * rejoined / n:.0f}%) sewn back whole, {apart} ({100 * apart / n:.0f}%) still "
+          f"in pieces ({np.mean(loose_panels) if loose_panels else 0:.1f} panels apart on average, dropped); served: "
+          f"{served_apart} in pieces, {failed} failed; {time.perf_counter() - start:.0f} s")
     return 0
 
 

@@ -180,7 +180,7 @@ def test_the_mean_body_given_is_no_grading_at_all(generators):
 def test_a_draw_in_pieces_is_redrawn_and_never_returned_in_pieces(generators, monkeypatch):
     from conftest import make_skirt_document, with_loose_cuff
     from service.pattern.geometry import garment_pieces
-    from service.pattern.postprocess import DecodedPattern, in_one_piece
+    from service.pattern.postprocess import REJOINED, DecodedPattern, in_one_piece
 
     _, bare = generators
     in_pieces = parse_specification(with_loose_cuff(make_skirt_document()))
@@ -194,6 +194,12 @@ def test_a_draw_in_pieces_is_redrawn_and_never_returned_in_pieces(generators, mo
     monkeypatch.setattr(bare.autoencoder, "decode_latent", decode_latent)
     spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]
     assert len(draws) == 2 and spec_bytes(spec) == spec_bytes(whole)
+    draws.clear()
+    sewn = DecodedPattern(whole, repairs=[f"{REJOINED} (1 pairings changed)"])  # whole only once decoding sewed it back
+    monkeypatch.setattr(bare.autoencoder, "decode_latent",
+                        lambda latent: draws.append(latent) or (sewn if len(draws) == 1 else DecodedPattern(whole)))
+    bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))
+    assert len(draws) == 2  # redrawn as well
     draws.clear()
     monkeypatch.setattr(bare.autoencoder, "decode_latent", lambda latent: draws.append(latent) or in_one_piece(DecodedPattern(in_pieces)))
     spec = bare.generate(GenerationRequest(prompt="a skirt", seed=0, steps=2))[0]  # every draw falls apart: the garment is kept

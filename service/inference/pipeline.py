@@ -313,9 +313,9 @@ class PatternGenerator:
                 drawn = self._valid_pattern(latent, graded_to)
                 if drawn is None:
                     continue
-                spec, trimmed = drawn
-                # A draw that had to lose panels sewn apart from the garment ranks below one that came whole.
-                misses = _contradiction_count(requested, spec, lengths) + int(trimmed)
+                spec, came_apart = drawn
+                # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
+                misses = _contradiction_count(requested, spec, lengths) + int(came_apart)
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, spec)
         if any(b is None for b in best):
@@ -333,19 +333,21 @@ class PatternGenerator:
         return [self.autoencoder.decode_latent(latent) for latent in latents]
 
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
-        """(the decoded pattern of one latent, in one piece and graded to `body` when given; whether panels sewn
-        apart from the garment were dropped to make it one piece), or None when it is not valid."""
+        """(the decoded pattern of one latent, in one piece and graded to `body` when given; whether panels it had
+        apart from the garment were sewn back or dropped to make it one piece), or None when it is not valid."""
         from ..pattern.grading import grade_pattern
         from ..pattern.validation import validate_specification
 
         decoded = self.autoencoder.decode_latent(latent)
         if not decoded.valid:
             return None
-        trimmed = bool(decoded.apart)
+        # Sewn back or not, a draw that came apart is less often the garment asked for: on validation [30:130] with
+        # 1.4.0, returning the sewn-back draws instead of redrawing them cost 3 points of Panel Acc (65 -> 62%).
+        came_apart = bool(decoded.apart) or decoded.rejoined
         if body is None:
-            return decoded.specification, trimmed
+            return decoded.specification, came_apart
         graded = grade_pattern(decoded.specification, self.mean_body, body)
-        return None if validate_specification(graded) else (graded, trimmed)
+        return None if validate_specification(graded) else (graded, came_apart)
 
     def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers."""

@@ -36,6 +36,7 @@ JOIN_MAX_COST_CM = 60.0
 # An edge left without a partner is sewn to an unflagged edge of another piece whose midpoint lies within this of
 # where the edge's tag puts its partner's.
 SEW_UNFLAGGED_MAX_CM = 10.0
+REJOINED = "sewed panels apart from the garment back to it"  # the repair's note
 
 
 @dataclass
@@ -46,6 +47,11 @@ class DecodedPattern:
     problems: list[Problem] = field(default_factory=list)
     repairs: list[str] = field(default_factory=list)
     apart: list[str] = field(default_factory=list)  # the panels dropped for being sewn apart from the garment
+
+    @property
+    def rejoined(self) -> bool:
+        """Whether panels the decoder left apart from the garment were sewn back to it (`_joining_pieces`)."""
+        return any(r.startswith(REJOINED) for r in self.repairs)
 
     @property
     def valid(self) -> bool:
@@ -504,7 +510,7 @@ def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs
         else:
             break
     if joins:
-        repairs.append(f"sewed panels apart from the garment back to it ({joins} pairings changed)")
+        repairs.append(f"{REJOINED} ({joins} pairings changed)")
     return pairs
 
 
