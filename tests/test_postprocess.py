@@ -255,10 +255,22 @@ def test_panels_sewn_apart_are_sewn_back_by_exchanging_partners_or_pairing_free_
     assert postprocess._joining_pieces(features, stitched, cost, seams[:1], []) == seams[:1]
 
 
-def test_a_seam_whose_one_edge_the_decoder_did_not_flag_is_sewn_where_the_tag_points(skirt_spec):
+def test_a_seam_whose_one_edge_the_decoder_did_not_flag_is_sewn_where_the_tag_points(skirt_spec, skirt_document):
     features = rep.encode_pattern(skirt_spec).edge_features.copy()
     _, ((front_a, back_a), (front_b, back_b)) = _seams(features)
     features[[back_a, front_b, back_b], rep.STITCH_MASK] = -1.0  # of the two seams only one edge reads as stitched
+    # With a cuff of two panels, sewn to each other and to nothing else: the skirt is sewn whole, the search goes on
+    # for the cuff (weighing exchanges with the new stitch's pair), and the cuff is dropped.
+    document = with_loose_cuff(skirt_document)
+    panels = document["pattern"]["panels"]
+    panels["sl_right_cuff_b"] = {**copy.deepcopy(panels["sl_right_cuff_f"]), "translation": [40.0, 100.0, -5.0]}
+    document["pattern"]["panel_order"].append("sl_right_cuff_b")
+    document["pattern"]["stitches"].append([{"panel": "sl_right_cuff_f", "edge": 1}, {"panel": "sl_right_cuff_b", "edge": 3}])
+    with_cuff = rep.encode_pattern(parse_specification(document)).edge_features.copy()
+    with_cuff[[back_a, front_b, back_b], rep.STITCH_MASK] = -1.0
+    decoded = decode_and_validate(with_cuff)
+    assert decoded.valid and sorted(decoded.apart) == ["sl_right_cuff_b", "sl_right_cuff_f"], decoded.problems
+    assert len(decoded.specification.pattern.stitches) == 1
     decoded = decode_and_validate(features)
     assert decoded.valid and decoded.apart == [], decoded.problems
     (stitch,) = decoded.specification.pattern.stitches

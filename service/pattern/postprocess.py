@@ -30,8 +30,10 @@ from .validation import FOLDED_OUTLINE, MAX_FOLD_AREA_CM2, Problem, fold_area, s
 # 112 wrong pairs among 8,252 stitches against 63 (docs/results.md, session 9).
 STITCH_GEOMETRY_WEIGHT = 0.25
 MAX_STITCH_COST_CM = 30.0
-# Two edges that the decoder flags as stitched but that the pairing left without a partner are sewn together, when
-# that joins panels sewn apart from the garment, up to this cost (`_joining_pieces`).
+# When panels are left apart from the garment, the pairs that sew them back may cost up to this (`_joining_pieces`):
+# on the validation split, auto-encoder 1.2.0's reconstructions of 4 of 268 garments came apart (a godet's sides
+# paired with each other, a tier's seam flagged on one side only); at 30 cm one of them stays apart, at 60 cm none,
+# and Stitch Acc rises 98.05 -> 98.10%.
 JOIN_MAX_COST_CM = 60.0
 # An edge left without a partner is sewn to an unflagged edge of another piece whose midpoint lies within this of
 # where the edge's tag puts its partner's.
@@ -459,8 +461,8 @@ def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs
     other and the slit's two sides with each other (all four tags lie close together), leave the two edges of a
     seam further apart than a pair may be (`MAX_STITCH_COST_CM`), or miss the flag of one edge of a seam. While the
     panels are in several pieces, the move that joins pieces at the least cost is made: pairing two edges left
-    without a partner in different pieces (up to `JOIN_MAX_COST_CM`), exchanging the partners of two pairs in
-    different pieces (each new pair within `MAX_STITCH_COST_CM`; the added cost counts), or sewing an edge left
+    without a partner in different pieces, exchanging the partners of two pairs in different pieces (the added
+    cost counts; each new pair, like the first, within `JOIN_MAX_COST_CM`), or sewing an edge left
     without a partner to the unflagged edge of another piece whose midpoint lies where its tag puts its partner's
     (within `SEW_UNFLAGGED_MAX_CM`; that edge takes its tag and reverse flag). `f` changes only in those edges."""
     max_edges = f.shape[0] // rep.NUM_SLOTS
@@ -479,13 +481,14 @@ def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs
                 c = float(cost[index[u], index[v]])
                 if piece[u // max_edges] != piece[v // max_edges] and c <= JOIN_MAX_COST_CM:
                     moves.append((c, [], [(u, v)]))
-        for x, (a, b) in enumerate(pairs):
-            for c, d in pairs[x + 1:]:
+        tagged = [pair for pair in pairs if pair[0] in index and pair[1] in index]  # not those sewn to an unflagged edge
+        for x, (a, b) in enumerate(tagged):
+            for c, d in tagged[x + 1:]:
                 if piece[a // max_edges] == piece[c // max_edges]:
                     continue  # both pairs in one piece: exchanging their partners joins nothing
                 for p, q in (((a, c), (b, d)), ((a, d), (b, c))):
                     new = [float(cost[index[i], index[j]]) for i, j in (p, q)]
-                    if max(new) <= MAX_STITCH_COST_CM:
+                    if max(new) <= JOIN_MAX_COST_CM:
                         old = cost[index[a], index[b]] + cost[index[c], index[d]]
                         moves.append((sum(new) - float(old), [(a, b), (c, d)], [p, q]))
         open_edges = unflagged & np.array([r not in taken for r in edges])  # (n,)
