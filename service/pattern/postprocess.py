@@ -4,8 +4,9 @@ A decoder predicts every edge row independently, so its output is only approxima
 loops do not quite close, a panel's edges disagree slightly on its placement, an arc's radius can be
 shorter than half its chord, a stitched edge can lack a partner, and a few cm of error can fold an
 outline over itself (a dart leg across the waistline). `repair_edge_features` fixes these in the
-tensor (raw units), and `decode_and_validate` decodes the result, validates it, and drops panels sewn apart from the
-garment (`main_piece`); whatever stays invalid is reported, never returned as if fine.
+tensor (raw units), sewing panels that the stitch pairing left apart back to the garment where the decoded tags
+allow, and `decode_and_validate` decodes the result, validates it, and drops the panels still apart (`main_piece`);
+whatever stays invalid is reported, never returned as if fine.
 """
 
 from __future__ import annotations
