@@ -467,11 +467,14 @@ def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs
     without a partner to the unflagged edge of another piece whose midpoint lies where its tag puts its partner's
     (within `SEW_UNFLAGGED_MAX_CM`; that edge takes its tag and reverse flag). `f` changes only in those edges."""
     max_edges = f.shape[0] // rep.NUM_SLOTS
-    index = {int(r): k for k, r in enumerate(stitched)}  # row -> its row and column in `cost`
     edges = np.nonzero(f[:, rep.EDGE_MASK] > 0)[0]
+    slots = np.unique(edges // max_edges)  # the panels
+    piece = _pieces_of(slots, pairs, max_edges)
+    if len(set(piece.values())) <= 1:
+        return pairs  # the common case: one garment, nothing to search
+    index = {int(r): k for k, r in enumerate(stitched)}  # row -> its row and column in `cost`
     midpoints = _edge_midpoints(f, edges)  # (n, 3)
     unflagged = np.array([r not in index for r in edges])  # (n,)
-    piece = _pieces_of(np.unique(edges // max_edges), pairs, max_edges)
     joins = 0
     while len(set(piece.values())) > 1:
         moves: list[tuple[float, list[tuple[int, int]], list[tuple[int, int]]]] = []  # (cost, pairs out, pairs in)
@@ -502,7 +505,7 @@ def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs
         count = len(set(piece.values()))
         for _, out, into in sorted(moves, key=lambda move: move[0]):
             after = [pair for pair in pairs if pair not in out] + into
-            joined = _pieces_of(np.unique(edges // max_edges), after, max_edges)
+            joined = _pieces_of(slots, after, max_edges)
             if len(set(joined.values())) < count:  # exchanging partners can split a piece as it joins two
                 for u, w in into:
                     if w not in index:  # an unflagged edge sewn to a flagged one: the flagged edge's stitch
