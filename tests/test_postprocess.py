@@ -338,3 +338,14 @@ def test_every_real_garment_is_one_piece(shared_specs):
 
     apart = [path.name for path, spec in shared_specs if len(garment_pieces(spec)) > 1]
     assert not apart, apart[:5]
+
+
+def test_connected_roots_groups_linked_nodes_and_ignores_links_to_unknown_nodes():
+    from service.pattern.geometry import connected_roots
+
+    roots = connected_roots([0, 1, 2, 3, 4], [(0, 1), (3, 4), (1, 0), (2, 9)])
+    assert roots[0] == roots[1] and roots[3] == roots[4]
+    assert len({roots[0], roots[2], roots[3]}) == 3  # three components: {0, 1}, {2}, {3, 4}
+    assert roots[2] == 2 and 9 not in roots
+    chain = connected_roots(range(6), [(i, i + 1) for i in range(5)])  # one long chain: a single root
+    assert len(set(chain.values())) == 1

@@ -74,26 +74,32 @@ def seam_length_differences(spec) -> np.ndarray:
                      for s in spec.pattern.stitches])
 
 
+def connected_roots(nodes, links) -> dict:
+    """The component of each node (one node of it, its root) when the given pairs of nodes are linked:
+    union-find with path halving. Links naming a node outside `nodes` are ignored."""
+    parent = {node: node for node in nodes}
+
+    def root(node):
+        while parent[node] != node:
+            parent[node] = parent[parent[node]]  # path halving
+            node = parent[node]
+        return node
+
+    for a, b in links:
+        if a in parent and b in parent:
+            parent[root(a)] = root(b)
+    return {node: root(node) for node in parent}
+
+
 def garment_pieces(spec) -> list[list[str]]:
     """The panels grouped into the pieces that their stitches sew together, the largest piece (by panel area)
     first. A garment is one piece: every one of the 2,761 GarmentCodeData patterns is, and a panel sewn to
     nothing, or a group sewn only among itself (a cuff without its sleeve), falls off the body in simulation."""
     panels = spec.pattern.panels
-    parent = {name: name for name in panels}
-
-    def root(name: str) -> str:
-        while parent[name] != name:
-            parent[name] = parent[parent[name]]  # path halving
-            name = parent[name]
-        return name
-
-    for stitch in spec.pattern.stitches:
-        a, b = stitch[0].panel, stitch[1].panel
-        if a in parent and b in parent:
-            parent[root(a)] = root(b)
+    roots = connected_roots(panels, ((stitch[0].panel, stitch[1].panel) for stitch in spec.pattern.stitches))
     pieces: dict[str, list[str]] = {}
     for name in panels:
-        pieces.setdefault(root(name), []).append(name)
+        pieces.setdefault(roots[name], []).append(name)
     if len(pieces) <= 1:  # the common case, on every draw: no outline needs sampling to rank one piece
         return list(pieces.values())
     area = lambda piece: sum(abs(polygon_area(outline(panels[name]))) for name in piece)  # noqa: E731

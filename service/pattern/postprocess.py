@@ -440,17 +440,7 @@ def _pair_stitches(f: np.ndarray, repairs: list[str]) -> None:
 
 def _pieces_of(slots: np.ndarray, pairs: list[tuple[int, int]], max_edges: int) -> dict[int, int]:
     """The piece (a root slot) of each of the given panel slots when the edges (rows) of the given pairs are sewn."""
-    parent = {int(s): int(s) for s in slots}
-
-    def root(s: int) -> int:
-        while parent[s] != s:
-            parent[s] = parent[parent[s]]
-            s = parent[s]
-        return s
-
-    for i, j in pairs:
-        parent[root(i // max_edges)] = root(j // max_edges)
-    return {s: root(s) for s in parent}
+    return geometry.connected_roots([int(s) for s in slots], ((i // max_edges, j // max_edges) for i, j in pairs))
 
 
 def _joining_pieces(f: np.ndarray, stitched: np.ndarray, cost: np.ndarray, pairs: list[tuple[int, int]],
