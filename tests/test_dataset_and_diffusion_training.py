@@ -109,3 +109,51 @@ def test_both_training_steps_run_resume_and_export_a_sampler_that_matches_torch(
     assert all(torch.equal(model.state_dict()[k], recovered[k]) for k in recovered if k.startswith("fusion."))
     with pytest.raises(ValueError, match="holds no sketch-body fusion"):
         build_model(TrainConfig(**{**again2.__dict__, "fusion_from": str(tmp_path / "text_more" / "ckpt.pt")}), slot_values=48)
+
+
+@needs_shared_data
+def test_step_two_with_the_residual_projection_starts_as_step_one_and_learns_its_residual(built, tmp_path):
+    from model_export.diffusion.export import export_diffusion
+    from model_export.diffusion.recover import recover_checkpoint
+    from model_export.diffusion.train import Batches, TrainConfig, build_model, train
+
+    common = dict(dataset_dir=str(built), model="DiT-Tiny", batch_size=4, warmup_steps=2, eval_interval=2, threads=1)
+    train(TrainConfig(out_dir=str(tmp_path / "text"), step=1, max_steps=4, **common))
+    step1_model, scale, _ = build_model(TrainConfig(step=1, init_from=str(tmp_path / "text" / "ckpt.pt"), **common), slot_values=48)
+    step2 = TrainConfig(out_dir=str(tmp_path / "cond"), step=2, init_from=str(tmp_path / "text" / "ckpt.pt"), max_steps=4,
+                        model_overrides={"residual_projection": True}, **common)
+    model, _, _ = build_model(step2, slot_values=48)
+    assert model.cfg.residual_projection and not torch.any(model.fusion.residual.weight)
+
+    # At its start, step 2 is step 1's function: the residual is zero whatever the sketch and body.
+    from model_export.diffusion.data import prepare_diffusion_data
+
+    data = prepare_diffusion_data(built)
+    batches = Batches(data, np.arange(len(data.latents)), step2, scale, seed=0)
+    rows = np.arange(min(4, len(data.latents)))
+    x_t, t, _ = batches.noised(rows, np.random.default_rng(0))
+    conditions = batches.conditions(rows, np.random.default_rng(1), drop=False)
+    text_only = {k: conditions[k] for k in ("text", "text_mask")}
+    with torch.no_grad():
+        assert torch.equal(model.eval()(x_t, t, **conditions), step1_model.eval()(x_t, t, **text_only))
+
+    result = train(step2)
+    ckpt = torch.load(result["checkpoint"], weights_only=False)
+    assert torch.any(ckpt["model"]["fusion.residual.weight"] != 0)  # the residual is learned
+    assert [at for at, _ in result["history"]["val_loss_no_sketch"]] == [2, 4]  # the sketch's gain, at each validation
+    model_dir = tmp_path / "models"
+    shutil.copytree("service/models", model_dir)
+    entry = export_diffusion(result["checkpoint"], model_dir)
+    assert entry["model_config"]["residual_projection"] is True and entry["parity_max_abs"] < 1e-3
+    recover_checkpoint(model_dir, tmp_path / "recovered.pt")  # rebuilt from the export, the projection with it
+    recovered = torch.load(tmp_path / "recovered.pt", weights_only=False)["model"]
+    assert all(torch.equal(recovered[k], ckpt["model"][k]) for k in ckpt["model"])
+
+    with pytest.raises(ValueError, match="step 2 keeps its step-1 model"):
+        build_model(TrainConfig(**{**step2.__dict__, "model_overrides": {"width": 64}}), slot_values=48)
+    # A fusion learned without the projection is taken, the projection then starts at zero.
+    plain = TrainConfig(out_dir=str(tmp_path / "plain"), step=2, init_from=str(tmp_path / "text" / "ckpt.pt"), max_steps=2, **common)
+    train(plain)
+    taken, _, _ = build_model(TrainConfig(**{**step2.__dict__, "fusion_from": str(tmp_path / "plain" / "ckpt.pt")}), slot_values=48)
+    donor = torch.load(tmp_path / "plain" / "ckpt.pt", weights_only=False)["model"]
+    assert torch.equal(taken.state_dict()["fusion.queries"], donor["fusion.queries"]) and not torch.any(taken.fusion.residual.weight)

@@ -40,6 +40,11 @@ class DiTConfig:
     sketch_channels: int = 32
     with_conditions: bool = False  # step 2 modules present
     slot_values: int = 48  # values per slot token: the auto-encoder's groups x latent_dim (1.x: 8 x 6)
+    # A zero-initialised linear layer between eq. 4's normalization and the addition, so that step 2 starts
+    # from step 1's function and grows the residual where it helps. Without it (generators 1.3.0-1.5.0), the
+    # residual is as large as F_z from the first step on, and training made it the same for every sketch and
+    # body: the sketch lowered validation v-MSE by 0.0002 of 0.0607 (session 19, docs/results.md).
+    residual_projection: bool = False
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -183,6 +188,7 @@ class SketchBodyFusion(nn.Module):
         self.blocks = nn.ModuleList(FusionBlock(d, cfg.heads) for _ in range(cfg.fusion_depth))
         self.queries = nn.Parameter(torch.randn(1, NUM_SLOTS, d) * 0.02)
         self.readout = Attention(d, cfg.heads)
+        self.residual = nn.Linear(d, d) if cfg.residual_projection else None  # zero-initialised by PatternDiT
 
     def forward(self, sketch: torch.Tensor, sketch_present: torch.Tensor, body: torch.Tensor) -> torch.Tensor:
         tokens = self.sketch(sketch)  # (B, 2n, D)
@@ -195,15 +201,19 @@ class SketchBodyFusion(nn.Module):
         return self.readout(queries, context=x)  # (B, 39, D)
 
 
-def normalized_residual(f_bs: torch.Tensor, f_z: torch.Tensor, eps: float = 1e-6) -> torch.Tensor:
+def normalized_residual(f_bs: torch.Tensor, f_z: torch.Tensor, projection: nn.Module | None = None, eps: float = 1e-6) -> torch.Tensor:
     """The paper's eq. 4: F_bs moved to the mean and spread of F_z, added to F_z. Statistics per sample.
+    `projection` (DiTConfig.residual_projection) maps the normalized F_bs before it is added.
 
     (The paper prints (F_bs - mu_bs) * sigma_bs / (sigma_z + eps); we read it as the normalization its text
     describes: (F_bs - mu_bs) / (sigma_bs + eps) * sigma_z + mu_z.)
     """
     mu_bs, sigma_bs = f_bs.mean(dim=(1, 2), keepdim=True), f_bs.std(dim=(1, 2), keepdim=True)  # (B, 1, 1)
     mu_z, sigma_z = f_z.mean(dim=(1, 2), keepdim=True), f_z.std(dim=(1, 2), keepdim=True)  # (B, 1, 1)
-    return (f_bs - mu_bs) / (sigma_bs + eps) * sigma_z + mu_z + f_z  # (B, 39, D)
+    residual = (f_bs - mu_bs) / (sigma_bs + eps) * sigma_z + mu_z  # (B, 39, D)
+    if projection is not None:
+        residual = projection(residual)  # (B, 39, D)
+    return residual + f_z  # (B, 39, D)
 
 
 # ----------------------------------------------------------------------------------------------------------
@@ -246,12 +256,19 @@ class PatternDiT(nn.Module):
         nn.init.zeros_(self.final.weight)
         nn.init.zeros_(self.final.bias)
         if self.fusion is not None:
-            nn.init.normal_(self.fusion.queries, std=0.02)
+            self._initialize_fusion()
+
+    def _initialize_fusion(self) -> None:
+        nn.init.normal_(self.fusion.queries, std=0.02)
+        if self.fusion.residual is not None:  # step 2 starts as step 1: the residual is 0
+            nn.init.zeros_(self.fusion.residual.weight)
+            nn.init.zeros_(self.fusion.residual.bias)
 
     def add_conditions(self) -> None:
         """Step 2: add the sketch-body fusion to a text-trained model."""
         self.cfg.with_conditions = True
         self.fusion = SketchBodyFusion(self.cfg)
+        self._initialize_fusion()
 
     def step2_parameters(self) -> list[nn.Parameter]:
         """What step 2 trains: the new modules and the output layers of self- and cross-attention in every block."""
@@ -277,7 +294,7 @@ class PatternDiT(nn.Module):
         for index, block in enumerate(self.blocks):
             h = block(h, t_mod, y, text_mask)  # (B, 39, D)
             if index == 0 and self.fusion is not None:
-                h = normalized_residual(self.fusion(sketch, sketch_present, body), h)  # (B, 39, D)
+                h = normalized_residual(self.fusion(sketch, sketch_present, body), h, self.fusion.residual)  # (B, 39, D)
         shift, scale = (self.final_table[None] + t_emb[:, None]).chunk(2, dim=1)  # (B, 1, D) each
         return self.final(modulate(self.final_norm(h), shift, scale))  # (B, 39, S)
 
@@ -301,4 +318,6 @@ def count_flops(cfg: DiTConfig, text_tokens: int = 32) -> dict[str, int]:
         cnn = SKETCH_VIEWS * ((s // 4) ** 2 * 16 * c + (s // 8) ** 2 * 4 * c * 2 * c + (s // 16) ** 2 * 4 * 2 * c * d)
         fusion = cfg.fusion_depth * (tokens * (4 * d * d + 4 * d * d) + 2 * tokens * tokens * d)
         context += cnn + fusion + n * 4 * d * d + 2 * n * tokens * d
+        if cfg.residual_projection:
+            step += n * d * d  # it maps the normalized residual, whose statistics are F_z's: every step
     return {"context": 2 * context, "step": 2 * step}

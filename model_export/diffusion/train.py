@@ -30,6 +30,9 @@ from model_export.diffusion.model import CONFIGS, DiTConfig, PatternDiT
 from service.inference.scheduler import TRAIN_TIMESTEPS, cosine_alphas_cumprod
 
 
+FUSION_OPTIONS = ("fusion_depth", "sketch_channels", "residual_projection")  # what step 2 may set in `model_overrides`
+
+
 @dataclass
 class TrainConfig:
     dataset_dir: str = "runs/dataset"
@@ -121,8 +124,9 @@ def learning_rate(step: int, cfg: TrainConfig, minutes: float = 0.0) -> float:
 
 
 @torch.no_grad()
-def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed: int = 1234) -> float:
-    """v-MSE on the validation rows at fixed noise, timesteps and captions (comparable between evaluations)."""
+def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed: int = 1234, with_sketch: bool = True) -> float:
+    """v-MSE on the validation rows at fixed noise, timesteps and captions (comparable between evaluations).
+    with_sketch=False (step 2): the same, every sketch left out; the difference is what the sketch gives."""
     model.eval()
     rng = np.random.default_rng(seed)
     losses = []
@@ -130,7 +134,10 @@ def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed:
         chunk = rows[start : start + 256]
         t = np.linspace(0, TRAIN_TIMESTEPS - 1, len(chunk)).astype(np.int64)
         x_t, t, v = batches.noised(chunk, rng, t)
-        pred = model(x_t, t, **batches.conditions(chunk, rng, drop=False))
+        conditions = batches.conditions(chunk, rng, drop=False)
+        if not with_sketch:
+            conditions["sketch_present"] = torch.zeros_like(conditions["sketch_present"])
+        pred = model(x_t, t, **conditions)
         losses.append(float(((pred - v) ** 2).mean()) * len(chunk))
     model.train()
     return sum(losses) / max(1, len(rows))
@@ -158,13 +165,23 @@ def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float |
         raise ValueError(f"the checkpoint {cfg.init_from} takes slot tokens of {model.cfg.slot_values} values, "
                          f"the auto-encoder in {cfg.model_dir} makes {slot_values}: train step 1 on this auto-encoder first")
     if cfg.step == 2 and not model.cfg.with_conditions:
-        model.add_conditions()  # a step-1 checkpoint: the fusion is new, or the one of `fusion_from`
+        # A step-1 checkpoint: the fusion is new (shaped by the fusion options of `model_overrides`), or the one of
+        # `fusion_from`.
+        other = sorted(set(cfg.model_overrides) - set(FUSION_OPTIONS))
+        if other:
+            raise ValueError(f"model_overrides {other}: step 2 keeps its step-1 model; only {list(FUSION_OPTIONS)} shape the new fusion")
+        for key, value in cfg.model_overrides.items():
+            setattr(model.cfg, key, value)
+        model.add_conditions()
         if cfg.fusion_from:
             donor = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False)["model"]
             fusion = {k.removeprefix("fusion."): v for k, v in donor.items() if k.startswith("fusion.")}
             if not fusion:
                 raise ValueError(f"fusion_from: {cfg.fusion_from} holds no sketch-body fusion (a step-1 checkpoint?)")
-            model.fusion.load_state_dict(fusion)
+            missing, unexpected = model.fusion.load_state_dict(fusion, strict=False)
+            # A fusion made without the residual projection gives the rest; the projection stays zero.
+            if unexpected or any(not key.startswith("residual.") for key in missing):
+                raise ValueError(f"fusion_from: {cfg.fusion_from}'s fusion does not fit this model: missing {missing}, unexpected {unexpected}")
     # A step-2 checkpoint in step 2 (an earlier step 2, or one rebuilt from an export by `recover.py`): that step 2
     # continues, with a fresh optimizer and schedule.
     return model, float(ckpt["latent_scale"]), ckpt
@@ -246,6 +263,8 @@ def train(cfg: TrainConfig) -> dict:
             history["step"].append(step)
             history["train_loss"].append(float(np.mean(running)))
             history["val_loss"].append(val)
+            if cfg.step == 2:  # whether the fusion is used at all: rounds 1-4 gained 0.0002 from the sketch
+                history.setdefault("val_loss_no_sketch", []).append([step, validation_loss(model, batches, val_rows, with_sketch=False)])
             running = []
             bar.set_postfix(train=f"{history['train_loss'][-1]:.4f}", val=f"{val:.4f}")
             save()
@@ -262,9 +281,13 @@ def train(cfg: TrainConfig) -> dict:
     save()
     if cfg.plot_path:
         plot_history(history, cfg.plot_path, f"diffusion step {cfg.step}")
+    sketch_gain = ""
+    if history.get("val_loss_no_sketch"):
+        at, without = history["val_loss_no_sketch"][-1]
+        sketch_gain = f" ({without:.4f} without the sketch at step {at})"
     print(
         f"diffusion step {cfg.step}: {step} steps in {minutes():.1f} min, train v-loss {history['train_loss'][-1]:.4f}, "
-        f"val v-loss {history['val_loss'][-1]:.4f}, latent scale {latent_scale:.4f}, {len(train_rows)} train / {len(val_rows)} val"
+        f"val v-loss {history['val_loss'][-1]:.4f}{sketch_gain}, latent scale {latent_scale:.4f}, {len(train_rows)} train / {len(val_rows)} val"
     )
     return {"step": step, "history": history, "checkpoint": str(ckpt_path)}
 
@@ -278,6 +301,9 @@ def plot_history(history: dict, path: str | Path, title: str) -> None:
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(history["step"], history["train_loss"], label="train v-MSE")
     ax.plot(history["step"], history["val_loss"], label="validation v-MSE")
+    if history.get("val_loss_no_sketch"):
+        at, without = zip(*history["val_loss_no_sketch"])
+        ax.plot(at, without, label="validation v-MSE, sketches left out")
     ax.set_xlabel("step")
     ax.set_ylabel("loss")
     ax.set_yscale("log")
