@@ -121,7 +121,7 @@ def test_step_two_with_the_residual_projection_starts_as_step_one_and_learns_its
     train(TrainConfig(out_dir=str(tmp_path / "text"), step=1, max_steps=4, **common))
     step1_model, scale, _ = build_model(TrainConfig(step=1, init_from=str(tmp_path / "text" / "ckpt.pt"), **common), slot_values=48)
     step2 = TrainConfig(out_dir=str(tmp_path / "cond"), step=2, init_from=str(tmp_path / "text" / "ckpt.pt"), max_steps=4,
-                        model_overrides={"residual_projection": True}, **common)
+                        model_overrides={"residual_projection": True}, sketch_latent_weight=0.5, **common)
     model, _, _ = build_model(step2, slot_values=48)
     assert model.cfg.residual_projection and not torch.any(model.fusion.residual.weight)
 
@@ -137,8 +137,14 @@ def test_step_two_with_the_residual_projection_starts_as_step_one_and_learns_its
     with torch.no_grad():
         assert torch.equal(model.eval()(x_t, t, **conditions), step1_model.eval()(x_t, t, **text_only))
 
-    result = train(step2)
+    step2.max_steps = 2
+    train(step2)
+    head = torch.load(tmp_path / "cond" / "ckpt.pt", weights_only=False)["sketch_latent_head"]  # the auxiliary head
+    step2.max_steps = 4
+    result = train(step2)  # resumed, its head with it
     ckpt = torch.load(result["checkpoint"], weights_only=False)
+    assert result["step"] == 4 and not torch.equal(head["weight"], ckpt["sketch_latent_head"]["weight"])
+    assert not any(k.startswith("sketch_latent") or "latent_head" in k for k in ckpt["model"])  # not part of the model
     assert torch.any(ckpt["model"]["fusion.residual.weight"] != 0)  # the residual is learned
     assert [at for at, _ in result["history"]["val_loss_no_sketch"]] == [2, 4]  # the sketch's gain, at each validation
     model_dir = tmp_path / "models"
@@ -157,3 +163,19 @@ def test_step_two_with_the_residual_projection_starts_as_step_one_and_learns_its
     taken, _, _ = build_model(TrainConfig(**{**step2.__dict__, "fusion_from": str(tmp_path / "plain" / "ckpt.pt")}), slot_values=48)
     donor = torch.load(tmp_path / "plain" / "ckpt.pt", weights_only=False)["model"]
     assert torch.equal(taken.state_dict()["fusion.queries"], donor["fusion.queries"]) and not torch.any(taken.fusion.residual.weight)
+
+
+def test_the_sketch_latent_loss_recovers_the_clean_latent_and_counts_only_samples_with_a_sketch():
+    from model_export.diffusion.train import sketch_latent_loss
+    from service.inference.scheduler import cosine_alphas_cumprod
+
+    abar = torch.from_numpy(cosine_alphas_cumprod()).float()
+    generator = torch.Generator().manual_seed(0)
+    x0, noise = torch.randn(3, 39, 48, generator=generator), torch.randn(3, 39, 48, generator=generator)
+    t = torch.tensor([0, 500, 990])
+    a, s = abar[t].sqrt()[:, None, None], (1 - abar[t]).sqrt()[:, None, None]
+    x_t, v = a * x0 + s * noise, a * noise - s * x0
+    assert sketch_latent_loss(x0, x_t, t, v, torch.ones(3), abar) < 1e-10
+    off = x0 + torch.tensor([1.0, 2.0, 3.0])[:, None, None]  # errors of 1, 2 and 3 per value
+    assert sketch_latent_loss(off, x_t, t, v, torch.tensor([1.0, 0.0, 1.0]), abar) == pytest.approx(5.0, rel=1e-4)  # (1 + 9) / 2
+    assert sketch_latent_loss(off, x_t, t, v, torch.zeros(3), abar) == 0.0  # no sketch in the batch: no loss

@@ -57,6 +57,11 @@ class TrainConfig:
     seed: int = 0
     limit_samples: int = 0
     plot_path: str = ""
+    # Step 2: weight of an auxiliary loss that makes the fusion's F_bs say what the sketch shows. A linear head
+    # (training only, never exported) predicts each slot's clean latent x_0 from F_bs, on the samples whose sketch
+    # is given. Through the diffusion loss alone, the fusion of generators 1.3.0-1.5.0 became the same for every
+    # sketch (docs/results.md, session 19). 0: no such loss.
+    sketch_latent_weight: float = 0.0
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
@@ -113,6 +118,17 @@ class Batches:
         rows = self.rng.choice(self.rows, self.cfg.batch_size, replace=len(self.rows) < self.cfg.batch_size)
         x_t, t, v = self.noised(rows, self.rng)
         return x_t, t, v, self.conditions(rows, self.rng)
+
+
+def sketch_latent_loss(predicted: torch.Tensor, x_t: torch.Tensor, t: torch.Tensor, v: torch.Tensor, present: torch.Tensor,
+                       abar: torch.Tensor) -> torch.Tensor:
+    """MSE of the clean latent predicted from F_bs (B, 39, S), over the samples whose sketch is given (present 1).
+    x_0 comes back from the noised pair: x_t = a x_0 + s e and v = a e - s x_0 give x_0 = a x_t - s v."""
+    a = abar[t].sqrt()[:, None, None]  # (B, 1, 1)
+    s = (1 - abar[t]).sqrt()[:, None, None]
+    x0 = a * x_t - s * v  # (B, 39, S)
+    per_sample = ((predicted - x0) ** 2).mean(dim=(1, 2))  # (B,)
+    return (per_sample * present).sum() / present.sum().clamp(min=1.0)
 
 
 def learning_rate(step: int, cfg: TrainConfig, minutes: float = 0.0) -> float:
@@ -206,12 +222,17 @@ def train(cfg: TrainConfig) -> dict:
             p.requires_grad_(False)
         for p in model.step2_parameters():
             p.requires_grad_(True)
-    optimizer = torch.optim.AdamW([p for p in params if p.requires_grad], lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    # The auxiliary head of `sketch_latent_weight`: F_bs (B, 39, D) -> x_0 (B, 39, S); it lives in the checkpoint only.
+    latent_head = torch.nn.Linear(model.cfg.width, model.cfg.slot_values) if cfg.step == 2 and cfg.sketch_latent_weight > 0 else None
+    trained = [p for p in params if p.requires_grad] + (list(latent_head.parameters()) if latent_head is not None else [])
+    optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, {"step": [], "train_loss": [], "val_loss": []}, 0.0
     ckpt_path = out_dir / "ckpt.pt"
     if ckpt_path.exists():
         ckpt = torch.load(ckpt_path, map_location="cpu", weights_only=False)
         model.load_state_dict(ckpt["model"])
+        if latent_head is not None:
+            latent_head.load_state_dict(ckpt["sketch_latent_head"])
         optimizer.load_state_dict(ckpt["optimizer"])
         step, history, latent_scale = ckpt["step"], ckpt["history"], ckpt["latent_scale"]
         elapsed_before = ckpt.get("elapsed_s", 0.0)
@@ -230,6 +251,7 @@ def train(cfg: TrainConfig) -> dict:
                 "latent_space": data.latent_space,
                 "elapsed_s": elapsed_before + time.time() - start,
                 "train_ids": [data.ids[i] for i in train_rows],
+                **({"sketch_latent_head": latent_head.state_dict()} if latent_head is not None else {}),
             },
             ckpt_path,
         )
@@ -250,7 +272,12 @@ def train(cfg: TrainConfig) -> dict:
         for group in optimizer.param_groups:
             group["lr"] = learning_rate(step, cfg, minutes())
         x_t, t, v, conditions = batches.next()
+        fused = []
+        hook = model.fusion.register_forward_hook(lambda module, inputs, output: fused.append(output)) if latent_head is not None else None
         loss = ((model(x_t, t, **conditions) - v) ** 2).mean()
+        if hook is not None:
+            hook.remove()
+            loss = loss + cfg.sketch_latent_weight * sketch_latent_loss(latent_head(fused[0]), x_t, t, v, conditions["sketch_present"], batches.abar)
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
