@@ -146,6 +146,10 @@ def test_step_two_with_the_residual_projection_starts_as_step_one_and_learns_its
     assert result["step"] == 4 and not torch.equal(head["weight"], ckpt["sketch_latent_head"]["weight"])
     assert not any(k.startswith("sketch_latent") or "latent_head" in k for k in ckpt["model"])  # not part of the model
     assert torch.any(ckpt["model"]["fusion.residual.weight"] != 0)  # the residual is learned
+    later = TrainConfig(**{**step2.__dict__, "out_dir": str(tmp_path / "cond_later"), "init_from": result["checkpoint"], "max_steps": 1})
+    train(later)  # a step 2 continued from this one's checkpoint starts from its head too (one step away from it)
+    moved = torch.load(tmp_path / "cond_later" / "ckpt.pt", weights_only=False)["sketch_latent_head"]["weight"]
+    assert (moved - ckpt["sketch_latent_head"]["weight"]).abs().max() < 1e-2
     assert [at for at, _ in result["history"]["val_loss_no_sketch"]] == [2, 4]  # the sketch's gain, at each validation
     model_dir = tmp_path / "models"
     shutil.copytree("service/models", model_dir)

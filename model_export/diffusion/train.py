@@ -224,6 +224,8 @@ def train(cfg: TrainConfig) -> dict:
             p.requires_grad_(True)
     # The auxiliary head of `sketch_latent_weight`: F_bs (B, 39, D) -> x_0 (B, 39, S); it lives in the checkpoint only.
     latent_head = torch.nn.Linear(model.cfg.width, model.cfg.slot_values) if cfg.step == 2 and cfg.sketch_latent_weight > 0 else None
+    if latent_head is not None and init_ckpt is not None and "sketch_latent_head" in init_ckpt:
+        latent_head.load_state_dict(init_ckpt["sketch_latent_head"])  # a step 2 continued: its head with it
     trained = [p for p in params if p.requires_grad] + (list(latent_head.parameters()) if latent_head is not None else [])
     optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, {"step": [], "train_loss": [], "val_loss": []}, 0.0
