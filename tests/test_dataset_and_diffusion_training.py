@@ -151,6 +151,7 @@ def test_step_two_with_the_residual_projection_starts_as_step_one_and_learns_its
     moved = torch.load(tmp_path / "cond_later" / "ckpt.pt", weights_only=False)["sketch_latent_head"]["weight"]
     assert (moved - ckpt["sketch_latent_head"]["weight"]).abs().max() < 1e-2
     assert [at for at, _ in result["history"]["val_loss_no_sketch"]] == [2, 4]  # the sketch's gain, at each validation
+    assert [at for at, _ in result["history"]["train_sketch_latent"]] == [2, 4]  # the head's loss, apart from the v-MSE
     model_dir = tmp_path / "models"
     shutil.copytree("service/models", model_dir)
     entry = export_diffusion(result["checkpoint"], model_dir)

@@ -233,7 +233,7 @@ def train(cfg: TrainConfig) -> dict:
     if ckpt_path.exists():
         ckpt = torch.load(ckpt_path, map_location="cpu", weights_only=False)
         model.load_state_dict(ckpt["model"])
-        if latent_head is not None:
+        if latent_head is not None and "sketch_latent_head" in ckpt:
             latent_head.load_state_dict(ckpt["sketch_latent_head"])
         optimizer.load_state_dict(ckpt["optimizer"])
         step, history, latent_scale = ckpt["step"], ckpt["history"], ckpt["latent_scale"]
@@ -258,7 +258,7 @@ def train(cfg: TrainConfig) -> dict:
             ckpt_path,
         )
 
-    start, running = time.time(), []
+    start, running, running_latent = time.time(), [], []
     batches = Batches(data, train_rows, cfg, latent_scale, cfg.seed + step)
     if step == 0 and init_ckpt is not None:
         # Where a run from an earlier model starts, on this data (for a continued run: the figure the previous run
@@ -276,15 +276,18 @@ def train(cfg: TrainConfig) -> dict:
         x_t, t, v, conditions = batches.next()
         fused = []
         hook = model.fusion.register_forward_hook(lambda module, inputs, output: fused.append(output)) if latent_head is not None else None
-        loss = ((model(x_t, t, **conditions) - v) ** 2).mean()
+        v_loss = ((model(x_t, t, **conditions) - v) ** 2).mean()
+        loss = v_loss
         if hook is not None:
             hook.remove()
-            loss = loss + cfg.sketch_latent_weight * sketch_latent_loss(latent_head(fused[0]), x_t, t, v, conditions["sketch_present"], batches.abar)
+            latent_loss = sketch_latent_loss(latent_head(fused[0]), x_t, t, v, conditions["sketch_present"], batches.abar)
+            loss = v_loss + cfg.sketch_latent_weight * latent_loss
+            running_latent.append(latent_loss.item())
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
-        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+        torch.nn.utils.clip_grad_norm_(trained, 1.0)
         optimizer.step()
-        running.append(loss.item())
+        running.append(v_loss.item())  # the v-MSE alone, comparable with validation and with runs without the head
         step += 1
         bar.update(1)
         if step % cfg.eval_interval == 0 or step == cfg.max_steps:
@@ -294,7 +297,9 @@ def train(cfg: TrainConfig) -> dict:
             history["val_loss"].append(val)
             if cfg.step == 2:  # whether the fusion is used at all: rounds 1-4 gained 0.0002 from the sketch
                 history.setdefault("val_loss_no_sketch", []).append([step, validation_loss(model, batches, val_rows, with_sketch=False)])
-            running = []
+            if running_latent:  # the head's x_0 MSE over the samples with a sketch, training batches
+                history.setdefault("train_sketch_latent", []).append([step, float(np.mean(running_latent))])
+            running, running_latent = [], []
             bar.set_postfix(train=f"{history['train_loss'][-1]:.4f}", val=f"{val:.4f}")
             save()
     bar.close()
