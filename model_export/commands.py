@@ -21,6 +21,9 @@ def cmd_train(args) -> int:
         from model_export.ae.train import TrainConfig, train
     elif args.model == "reader":
         from model_export.reader.train import TrainConfig, train
+    elif args.model == "fusion":
+        from model_export.diffusion.pretrain_fusion import FusionPretrainConfig as TrainConfig
+        from model_export.diffusion.pretrain_fusion import pretrain_fusion as train
     else:
         from model_export.diffusion.train import TrainConfig, train
 
@@ -190,7 +193,8 @@ def register(commands) -> None:
     from service.inference.models import MODEL_DIR
 
     p = commands.add_parser("train", help="train a model (torch)")
-    p.add_argument("model", choices=["ae", "diffusion", "reader"])
+    p.add_argument("model", choices=["ae", "diffusion", "fusion", "reader"],
+                   help="fusion: step 2's sketch-body fusion pretrained on sketch -> latent, for a step 2's fusion_from")
     p.add_argument("--config", required=True)
     p.add_argument("--threads", type=int, default=0, help="torch threads (overrides the config)")
     p.set_defaults(run=cmd_train)

@@ -184,3 +184,40 @@ def test_the_sketch_latent_loss_recovers_the_clean_latent_and_counts_only_sample
     off = x0 + torch.tensor([1.0, 2.0, 3.0])[:, None, None]  # errors of 1, 2 and 3 per value
     assert sketch_latent_loss(off, x_t, t, v, torch.tensor([1.0, 0.0, 1.0]), abar) == pytest.approx(5.0, rel=1e-4)  # (1 + 9) / 2
     assert sketch_latent_loss(off, x_t, t, v, torch.zeros(3), abar) == 0.0  # no sketch in the batch: no loss
+
+
+@needs_shared_data
+def test_the_fusion_pretrained_on_sketch_to_latent_resumes_and_seeds_step_two_with_its_head(built, tmp_path):
+    from model_export.diffusion.pretrain_fusion import FusionPretrainConfig, pretrain_fusion
+    from model_export.diffusion.train import TrainConfig, build_model, train
+
+    common = dict(dataset_dir=str(built), model="DiT-Tiny", batch_size=4, warmup_steps=2, eval_interval=2, threads=1)
+    train(TrainConfig(out_dir=str(tmp_path / "text"), step=1, max_steps=2, **common))
+    step1_ckpt = str(tmp_path / "text" / "ckpt.pt")
+    pre = FusionPretrainConfig(dataset_dir=str(built), out_dir=str(tmp_path / "pre"), init_from=step1_ckpt, batch_size=4,
+                               learning_rate=3e-3, warmup_steps=1, max_steps=2, eval_interval=2, threads=1,
+                               model_overrides={"fusion_depth": 2})
+    first = pretrain_fusion(pre)
+    pre.max_steps = 12
+    result = pretrain_fusion(pre)  # resumed at step 2
+    history = result["history"]
+    assert result["step"] == 12 and history["step"] == list(range(2, 13, 2))
+    assert history["val_loss"][-1] < history["val_loss"][0]  # it learns the (tiny) set's latents
+    assert history["slot_mean_mse"] > 0 and first["history"]["step"] == [2]
+    pretrained = torch.load(result["checkpoint"], weights_only=False)
+    assert all(k.startswith("fusion.") for k in pretrained["model"]) and "sketch_latent_head" in pretrained
+
+    # Step 2 takes the fusion and the head; its residual projection starts at zero, so it starts as step 1.
+    step2 = TrainConfig(out_dir=str(tmp_path / "cond"), step=2, init_from=step1_ckpt, fusion_from=result["checkpoint"],
+                        max_steps=1, sketch_latent_weight=0.5, model_overrides={"fusion_depth": 2, "residual_projection": True},
+                        **{**common, "warmup_steps": 1})
+    model, _, _ = build_model(step2, slot_values=48)
+    assert all(torch.equal(model.state_dict()[k], v) for k, v in pretrained["model"].items())
+    assert not torch.any(model.fusion.residual.weight)
+    train(step2)
+    head = torch.load(tmp_path / "cond" / "ckpt.pt", weights_only=False)["sketch_latent_head"]["weight"]
+    assert (head - pretrained["sketch_latent_head"]["weight"]).abs().max() < 1e-2  # one step from the pretrained head
+    with pytest.raises(ValueError, match="shaped otherwise"):  # the fusion options must be the pretrained ones
+        build_model(TrainConfig(**{**step2.__dict__, "model_overrides": {"residual_projection": True}}), slot_values=48)
+    with pytest.raises(ValueError, match="takes only"):
+        pretrain_fusion(FusionPretrainConfig(**{**pre.__dict__, "model_overrides": {"width": 64}}))

@@ -112,7 +112,11 @@ def encoded_prompts_beside(dataset_dir: Path, text_tag: str) -> EncodedPrompts |
     return EncodedPrompts({p: i for i, p in enumerate(flat)}, features, mask)
 
 
-def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODEL_DIR, limit: int = 0) -> DiffusionData:
+def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODEL_DIR, limit: int = 0,
+                           with_text: bool = True) -> DiffusionData:
+    """The training arrays of `dataset_dir`'s first `limit` samples (0: all). with_text=False leaves the text
+    features out (empty arrays of L = 0 tokens): the fusion's pretraining reads sketches, bodies and latents only, and
+    the text cache of a large set is several GB."""
     dataset_dir = Path(dataset_dir)
     built = load_dataset(dataset_dir)
     n = len(built["index"]["ids"]) if not limit else min(limit, len(built["index"]["ids"]))
@@ -136,7 +140,10 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
     captions = built["captions"][:n]
     k = len(captions[0])
     text_cache = dataset_dir / f"text_{te_tag}_{n}.npz"
-    if text_cache.exists():
+    if not with_text:
+        text, text_mask = np.zeros((n, k, 0, 384), dtype=np.float16), np.zeros((n, k, 0), dtype=bool)
+        null_text, null_mask = np.zeros((0, 384), dtype=np.float16), np.zeros(0, dtype=bool)
+    elif text_cache.exists():
         with np.load(text_cache) as cached:
             text, text_mask, null_text, null_mask = cached["text"], cached["text_mask"], cached["null_text"], cached["null_mask"]
     else:

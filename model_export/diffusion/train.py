@@ -190,8 +190,13 @@ def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float |
             setattr(model.cfg, key, value)
         model.add_conditions()
         if cfg.fusion_from:
-            donor = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False)["model"]
-            fusion = {k.removeprefix("fusion."): v for k, v in donor.items() if k.startswith("fusion.")}
+            donor_ckpt = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False)
+            fusion = {k.removeprefix("fusion."): v for k, v in donor_ckpt["model"].items() if k.startswith("fusion.")}
+            shaped = {key: donor_ckpt["model_config"][key] for key in ("fusion_depth", "sketch_channels", "width", "heads")}
+            differ = {key: (value, getattr(model.cfg, key)) for key, value in shaped.items() if value != getattr(model.cfg, key)}
+            if fusion and differ:
+                raise ValueError(f"fusion_from: {cfg.fusion_from}'s fusion is shaped otherwise (its value, this model's): {differ}; "
+                                 "set the same fusion options in model_overrides")
             if not fusion:
                 raise ValueError(f"fusion_from: {cfg.fusion_from} holds no sketch-body fusion (a step-1 checkpoint?)")
             missing, unexpected = model.fusion.load_state_dict(fusion, strict=False)
@@ -226,6 +231,10 @@ def train(cfg: TrainConfig) -> dict:
     latent_head = torch.nn.Linear(model.cfg.width, model.cfg.slot_values) if cfg.step == 2 and cfg.sketch_latent_weight > 0 else None
     if latent_head is not None and init_ckpt is not None and "sketch_latent_head" in init_ckpt:
         latent_head.load_state_dict(init_ckpt["sketch_latent_head"])  # a step 2 continued: its head with it
+    elif latent_head is not None and cfg.fusion_from:  # a fusion taken from elsewhere (its pretraining): its head with it
+        donor_head = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False).get("sketch_latent_head")
+        if donor_head is not None:
+            latent_head.load_state_dict(donor_head)
     trained = [p for p in params if p.requires_grad] + (list(latent_head.parameters()) if latent_head is not None else [])
     optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, {"step": [], "train_loss": [], "val_loss": []}, 0.0
@@ -326,18 +335,20 @@ def train(cfg: TrainConfig) -> dict:
     return {"step": step, "history": history, "checkpoint": str(ckpt_path)}
 
 
-def plot_history(history: dict, path: str | Path, title: str) -> None:
+def plot_history(history: dict, path: str | Path, title: str, quantity: str = "v-MSE") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(history["step"], history["train_loss"], label="train v-MSE")
-    ax.plot(history["step"], history["val_loss"], label="validation v-MSE")
+    ax.plot(history["step"], history["train_loss"], label=f"train {quantity}")
+    ax.plot(history["step"], history["val_loss"], label=f"validation {quantity}")
     if history.get("val_loss_no_sketch"):
         at, without = zip(*history["val_loss_no_sketch"])
-        ax.plot(at, without, label="validation v-MSE, sketches left out")
+        ax.plot(at, without, label=f"validation {quantity}, sketches left out")
+    if history.get("slot_mean_mse"):  # the fusion's pretraining: what the per-slot mean latent scores
+        ax.axhline(history["slot_mean_mse"], color="grey", linestyle="--", label="validation, per-slot mean")
     ax.set_xlabel("step")
     ax.set_ylabel("loss")
     ax.set_yscale("log")
