@@ -1,5 +1,5 @@
 # Step 2 of generator 2 on round 4's step-1 model, its fusion pretrained (session 20): the fusion and the sketch-latent
-# head start from `sewingldm train fusion --config model_export/configs/fusion_pretrain.yaml`, which regressed each
+# head start from `sewingldm train fusion --config model_export/configs/fusion_pretrain_r4f.yaml`, which regressed each
 # slot's clean latent from the sketches and the body without the denoiser. Trained from a new fusion
 # (diffusion_cond2_r4s.yaml, 1.6.0), the sketch was worth 0.0003 of validation v-MSE after 1,257 steps. The residual
 # projection starts at zero, so step 2 starts as step 1; the head's loss (weight 0.3) keeps F_bs saying what the

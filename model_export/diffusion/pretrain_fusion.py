@@ -1,6 +1,6 @@
 """Pretraining of step 2's sketch-body fusion on sketch -> clean latent, before the denoiser sees it.
 
-    sewingldm train fusion --config model_export/configs/fusion_pretrain.yaml
+    sewingldm train fusion --config model_export/configs/fusion_pretrain_r4f.yaml
 
 Through the diffusion loss, a new fusion learns slowly what a sketch shows: after 1,257 + 1,100 steps of step 2
 (generators 1.6.0 and its continuation) the sketch lowered validation v-MSE by 0.0006 of 0.058, and F_bs predicted
