@@ -1,6 +1,6 @@
 # Step 2's sketch-body fusion pretrained on sketch -> clean latent (session 20), for generator 1.6.0's step-1 model
 # (runs/dit2_text_r4): its width, heads and latent scale. The fusion keeps step 2's default shape (DiT-S: 2 fusion
-# blocks, 32 sketch channels), so a step 2 takes it with `fusion_from` and no fusion options. About 0.85 s a step at
+# blocks, 32 sketch channels), so a step 2 takes it with `fusion_from` and no fusion options. About 0.9-1.0 s a step at
 # batch 128 on the two cores (the denoiser does not run).
 dataset_dir: runs/dataset6
 model_dir: service/models
