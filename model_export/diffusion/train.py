@@ -161,7 +161,8 @@ def validation_loss(model: PatternDiT, batches: Batches, rows: np.ndarray, seed:
 
 def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float | None, dict | None]:
     """The model of this step, and, when it starts from `init_from`, that checkpoint's latent scale and the
-    checkpoint itself (None, None for a new step 1). `slot_values` is the width of the data's slot tokens (the
+    checkpoint itself (None, None for a new step 1). A fusion taken by `fusion_from` brings its sketch-latent head: it
+    is in the returned checkpoint's "sketch_latent_head". `slot_values` is the width of the data's slot tokens (the
     auto-encoder's groups x latent_dim), which the model must match."""
     if cfg.step == 1 and not cfg.init_from:
         model_cfg = cfg.model_config()
@@ -192,17 +193,19 @@ def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float |
         if cfg.fusion_from:
             donor_ckpt = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False)
             fusion = {k.removeprefix("fusion."): v for k, v in donor_ckpt["model"].items() if k.startswith("fusion.")}
-            shaped = {key: donor_ckpt["model_config"][key] for key in ("fusion_depth", "sketch_channels", "width", "heads")}
-            differ = {key: (value, getattr(model.cfg, key)) for key, value in shaped.items() if value != getattr(model.cfg, key)}
-            if fusion and differ:
-                raise ValueError(f"fusion_from: {cfg.fusion_from}'s fusion is shaped otherwise (its value, this model's): {differ}; "
-                                 "set the same fusion options in model_overrides")
             if not fusion:
                 raise ValueError(f"fusion_from: {cfg.fusion_from} holds no sketch-body fusion (a step-1 checkpoint?)")
+            shaped = {key: donor_ckpt["model_config"][key] for key in ("fusion_depth", "sketch_channels", "width", "heads")}
+            differ = {key: (value, getattr(model.cfg, key)) for key, value in shaped.items() if value != getattr(model.cfg, key)}
+            if differ:
+                raise ValueError(f"fusion_from: {cfg.fusion_from}'s fusion is shaped otherwise (its value, this model's): {differ}; "
+                                 "set the same fusion options in model_overrides")
             missing, unexpected = model.fusion.load_state_dict(fusion, strict=False)
             # A fusion made without the residual projection gives the rest; the projection stays zero.
             if unexpected or any(not key.startswith("residual.") for key in missing):
                 raise ValueError(f"fusion_from: {cfg.fusion_from}'s fusion does not fit this model: missing {missing}, unexpected {unexpected}")
+            if "sketch_latent_head" in donor_ckpt:  # a pretrained fusion (or an earlier step 2): its head with it
+                ckpt = {**ckpt, "sketch_latent_head": donor_ckpt["sketch_latent_head"]}
     # A step-2 checkpoint in step 2 (an earlier step 2, or one rebuilt from an export by `recover.py`): that step 2
     # continues, with a fresh optimizer and schedule.
     return model, float(ckpt["latent_scale"]), ckpt
@@ -230,11 +233,7 @@ def train(cfg: TrainConfig) -> dict:
     # The auxiliary head of `sketch_latent_weight`: F_bs (B, 39, D) -> x_0 (B, 39, S); it lives in the checkpoint only.
     latent_head = torch.nn.Linear(model.cfg.width, model.cfg.slot_values) if cfg.step == 2 and cfg.sketch_latent_weight > 0 else None
     if latent_head is not None and init_ckpt is not None and "sketch_latent_head" in init_ckpt:
-        latent_head.load_state_dict(init_ckpt["sketch_latent_head"])  # a step 2 continued: its head with it
-    elif latent_head is not None and cfg.fusion_from:  # a fusion taken from elsewhere (its pretraining): its head with it
-        donor_head = torch.load(cfg.fusion_from, map_location="cpu", weights_only=False).get("sketch_latent_head")
-        if donor_head is not None:
-            latent_head.load_state_dict(donor_head)
+        latent_head.load_state_dict(init_ckpt["sketch_latent_head"])  # a step 2 continued, or the fusion_from donor's head
     trained = [p for p in params if p.requires_grad] + (list(latent_head.parameters()) if latent_head is not None else [])
     optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, {"step": [], "train_loss": [], "val_loss": []}, 0.0
