@@ -207,7 +207,7 @@ def test_the_fusion_pretrained_on_sketch_to_latent_resumes_and_seeds_step_two_wi
     pretrained = torch.load(result["checkpoint"], weights_only=False)
     assert all(k.startswith("fusion.") for k in pretrained["model"]) and "sketch_latent_head" in pretrained
 
-    # Step 2 takes the fusion and the head; its residual projection starts at zero, so it starts as step 1.
+    # Step 2 takes the fusion and the head; its residual projection starts at zero.
     step2 = TrainConfig(out_dir=str(tmp_path / "cond"), step=2, init_from=step1_ckpt, fusion_from=result["checkpoint"],
                         max_steps=1, sketch_latent_weight=0.5, model_overrides={"fusion_depth": 2, "residual_projection": True},
                         **{**common, "warmup_steps": 1})

@@ -31,7 +31,7 @@ from tqdm import tqdm
 from model_export.data import config_from_file
 from model_export.diffusion.data import DiffusionData, prepare_diffusion_data
 from model_export.diffusion.model import DiTConfig, PatternDiT
-from model_export.diffusion.train import learning_rate, plot_history
+from model_export.diffusion.train import learning_rate, plot_history, sketch_and_body
 
 PRETRAIN_OPTIONS = ("fusion_depth", "sketch_channels")  # the fusion's shape; the residual projection is step 2's
 
@@ -79,14 +79,8 @@ class LatentBatches:
         self.data, self.scale = data, latent_scale
 
     def batch(self, rows: np.ndarray, variant: np.ndarray) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
-        d = self.data
-        sketch = d.sketches[rows, :, variant].astype(np.float32) / 255.0  # (B, 2, S, S)
-        inputs = {
-            "sketch": torch.from_numpy(sketch),
-            "sketch_present": torch.ones(len(rows)),
-            "body": torch.from_numpy(d.body[rows].astype(np.float32)),  # (B, 26)
-        }
-        return inputs, torch.from_numpy(d.latents[rows] / self.scale)  # (B, 39, S)
+        inputs = {**sketch_and_body(self.data, rows, variant), "sketch_present": torch.ones(len(rows))}
+        return inputs, torch.from_numpy(self.data.latents[rows] / self.scale)  # (B, 39, S)
 
 
 @torch.no_grad()

@@ -74,6 +74,12 @@ class TrainConfig:
         return cfg
 
 
+def sketch_and_body(data: DiffusionData, rows: np.ndarray, variant: np.ndarray) -> dict[str, torch.Tensor]:
+    """The fusion's inputs of `rows`: each row's sketch `variant` (B, 2, S, S) in [0, 1] and its body (B, 26)."""
+    sketch = data.sketches[rows, :, variant].astype(np.float32) / 255.0  # (B, 2, S, S)
+    return {"sketch": torch.from_numpy(sketch), "body": torch.from_numpy(data.body[rows].astype(np.float32))}
+
+
 class Batches:
     """Random training batches: a caption per sample, dropped conditions, noised latents at random t."""
 
@@ -95,14 +101,11 @@ class Batches:
         length = max(1, int(mask.any(axis=0).nonzero()[0].max()) + 1)  # drop the padding no caption in the batch uses
         out = {"text": torch.from_numpy(text[:, :length]), "text_mask": torch.from_numpy(mask[:, :length])}
         if self.cfg.step == 2:
-            variant = rng.integers(0, d.sketches.shape[2], b)
-            sketch = d.sketches[rows, :, variant].astype(np.float32) / 255.0  # (B, 2, S, S)
+            out.update(sketch_and_body(d, rows, rng.integers(0, d.sketches.shape[2], b)))  # the variant drawn first, as ever
             present = np.ones(b, dtype=np.float32)
             if drop:
                 present[rng.random(b) < self.cfg.sketch_drop] = 0.0
-            out.update(
-                sketch=torch.from_numpy(sketch), sketch_present=torch.from_numpy(present), body=torch.from_numpy(d.body[rows].astype(np.float32))
-            )
+            out["sketch_present"] = torch.from_numpy(present)
         return out
 
     def noised(self, rows: np.ndarray, rng: np.random.Generator, t: np.ndarray | None = None):
