@@ -949,7 +949,7 @@ components:
           type: integer
         guidance:
           default: 3.0
-          description: classifier-free guidance scale
+          description: classifier-free guidance scale; with a sketch and no prompt, the guidance toward the sketch is 2.33 times this
           maximum: 20.0
           minimum: 0.0
           title: Guidance
@@ -1023,7 +1023,7 @@ components:
           type: integer
         guidance:
           default: 3.0
-          description: classifier-free guidance scale
+          description: classifier-free guidance scale; with a sketch and no prompt, the guidance toward the sketch is 2.33 times this
           maximum: 20.0
           minimum: 0.0
           title: Guidance

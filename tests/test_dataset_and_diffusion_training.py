@@ -196,7 +196,7 @@ def test_the_fusion_pretrained_on_sketch_to_latent_resumes_and_seeds_step_two_wi
     step1_ckpt = str(tmp_path / "text" / "ckpt.pt")
     pre = FusionPretrainConfig(dataset_dir=str(built), out_dir=str(tmp_path / "pre"), init_from=step1_ckpt, batch_size=4,
                                learning_rate=3e-3, warmup_steps=1, max_steps=2, eval_interval=2, threads=1,
-                               model_overrides={"fusion_depth": 2})
+                               model_overrides={"fusion_depth": 2, "sketch_blocks": 1})
     first = pretrain_fusion(pre)
     pre.max_steps = 12
     result = pretrain_fusion(pre)  # resumed at step 2
@@ -209,7 +209,8 @@ def test_the_fusion_pretrained_on_sketch_to_latent_resumes_and_seeds_step_two_wi
 
     # Step 2 takes the fusion and the head; its residual projection starts at zero.
     step2 = TrainConfig(out_dir=str(tmp_path / "cond"), step=2, init_from=step1_ckpt, fusion_from=result["checkpoint"],
-                        max_steps=1, sketch_latent_weight=0.5, model_overrides={"fusion_depth": 2, "residual_projection": True},
+                        max_steps=1, sketch_latent_weight=0.5,
+                        model_overrides={"fusion_depth": 2, "sketch_blocks": 1, "residual_projection": True},
                         **{**common, "warmup_steps": 1})
     model, _, _ = build_model(step2, slot_values=48)
     assert all(torch.equal(model.state_dict()[k], v) for k, v in pretrained["model"].items())
@@ -219,5 +220,7 @@ def test_the_fusion_pretrained_on_sketch_to_latent_resumes_and_seeds_step_two_wi
     assert (head - pretrained["sketch_latent_head"]["weight"]).abs().max() < 1e-2  # one step from the pretrained head
     with pytest.raises(ValueError, match="shaped otherwise"):  # the fusion options must be the pretrained ones
         build_model(TrainConfig(**{**step2.__dict__, "model_overrides": {"residual_projection": True}}), slot_values=48)
+    with pytest.raises(ValueError, match="sketch_blocks"):  # the sketch CNN's conv blocks are part of its shape
+        build_model(TrainConfig(**{**step2.__dict__, "model_overrides": {"fusion_depth": 2, "residual_projection": True}}), slot_values=48)
     with pytest.raises(ValueError, match="takes only"):
         pretrain_fusion(FusionPretrainConfig(**{**pre.__dict__, "model_overrides": {"width": 64}}))

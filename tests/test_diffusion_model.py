@@ -98,6 +98,25 @@ def test_the_conditions_add_to_the_context_flops_not_to_each_step():
     assert with_conditions["step"] == text_only["step"] > 0
 
 
+def test_the_sketch_cnns_conv_blocks_keep_its_tokens_and_add_only_to_the_context():
+    from model_export.diffusion.model import SketchEmbedder
+
+    plain, blocked = SketchEmbedder(32, 4), SketchEmbedder(32, 4, blocks=2)
+    sketch = torch.rand(3, 2, 128, 128)
+    with torch.no_grad():
+        assert plain(sketch).shape == blocked(sketch).shape == (3, 128, 32)  # 2 views x 8 x 8 tokens
+    # Without blocks the CNN's parameter names are those of the exports before the option (cnn.0, cnn.2, cnn.4).
+    assert {name.split(".")[1] for name in plain.state_dict() if name.startswith("cnn.")} == {"0", "2", "4"}
+    cfg = DiT_Tiny()
+    cfg.with_conditions = True
+    base = count_flops(cfg)
+    cfg.sketch_blocks = 1
+    assert count_flops(cfg)["context"] > base["context"] and count_flops(cfg)["step"] == base["step"]
+    model = PatternDiT(cfg)
+    with torch.no_grad():
+        assert model.eval()(*inputs(conditions=True)).shape == (2, 39, 48)
+
+
 @pytest.mark.parametrize("conditions", [False, True])
 def test_torch_and_onnx_sample_the_same_latent(tmp_path, conditions):
     pytest.importorskip("onnx")

@@ -78,19 +78,71 @@ def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypat
     checked, _ = generators
     sketch = preprocess_sketch(draw_sketch(parse_specification(make_skirt_document()), "front", StrokeStyle(width_px=3)))
     seen = []  # (attempt, whether the sketch conditions it)
-    original = checked._latents_for
+    original = checked.sample_latents
 
     def spy(feeds, request, indices, attempts, guidance):
         seen.append((attempts[0], float(feeds[0]["sketch_present"][0])))
         return original(feeds, request, indices, attempts, guidance)
 
-    monkeypatch.setattr(checked, "_latents_for", spy)
+    monkeypatch.setattr(checked, "sample_latents", spy)
     # Every draw is counted as not the garment asked for, so all attempts run whatever the installed generator draws.
     monkeypatch.setattr(pipeline_module, "_contradiction_count", lambda requested, spec, lengths: 1)
     checked.generate(GenerationRequest(prompt="a hip-length shirt with long sleeves and a hood", sketch_front=sketch, seed=0, steps=4))
     assert [a for a, _ in seen] == list(range(len(seen))) and len(seen) > TEXT_ONLY_FROM_ATTEMPT
     assert all(present == (1.0 if attempt < TEXT_ONLY_FROM_ATTEMPT else 0.0) for attempt, present in seen)
     assert len(seen) == MAX_GENERATION_ATTEMPTS
+
+
+class LinearDenoiser:
+    """v = W x + the feeds' condition value, so that each pass's prediction differs and guidance can be checked by hand."""
+
+    def __init__(self):
+        self.weight = np.random.default_rng(0).standard_normal((6, 6)) * 0.1
+        self.batches = []
+
+    def prepare(self, feeds):
+        self.batches.append(len(feeds["c"]))
+        return feeds
+
+    def __call__(self, x, t, prepared):
+        return (x @ self.weight + prepared["c"][:, None, None] * (t[:, None, None] / 1000.0)).astype(np.float32)
+
+
+def test_composed_guidance_adds_a_text_only_pass_and_equals_plain_guidance_at_the_same_scale():
+    from service.inference.pipeline import guided_sample
+
+    noise = np.random.default_rng(1).standard_normal((2, 3, 6))
+    conditional, unconditional, text_only = ({"c": np.full(2, value)} for value in (1.0, 0.0, 0.4))
+    denoiser = LinearDenoiser()
+    plain = guided_sample(denoiser, noise, conditional, unconditional, 6, 3.0)
+    same = guided_sample(denoiser, noise, conditional, unconditional, 6, 3.0, text_only=text_only, sketch_guidance=3.0)
+    stronger = guided_sample(denoiser, noise, conditional, unconditional, 6, 3.0, text_only=text_only, sketch_guidance=7.0)
+    assert denoiser.batches == [4, 6, 6]  # two passes, then three
+    np.testing.assert_allclose(same, plain, atol=1e-6)  # v_u + g (v_t - v_u) + g (v_c - v_t) = v_u + g (v_c - v_u)
+    assert np.abs(stronger - plain).max() > 1e-3
+
+
+def test_only_a_sketch_without_a_prompt_leads_the_guidance(generators, monkeypatch):
+    from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch
+    from service.inference.pipeline import SKETCH_LED_SKETCH_GUIDANCE
+    from conftest import make_skirt_document
+
+    checked, _ = generators
+    if "sketch" not in checked.denoiser.conditions:
+        pytest.skip("the installed generator takes no sketch")
+    sketch = preprocess_sketch(draw_sketch(parse_specification(make_skirt_document()), "front", StrokeStyle(width_px=3)))
+    calls = []  # (passes, sketch guidance) of each sampling
+    original = pipeline_module.guided_sample
+
+    def spy(denoiser, noise, conditional, unconditional, steps, guidance, clip_x0=None, text_only=None, sketch_guidance=None):
+        calls.append((2 if text_only is None else 3, sketch_guidance and sketch_guidance / guidance))
+        return original(denoiser, noise, conditional, unconditional, steps, guidance, clip_x0, text_only, sketch_guidance)
+
+    monkeypatch.setattr(pipeline_module, "guided_sample", spy)
+    checked.first_draws(GenerationRequest(sketch_front=sketch, seed=0, steps=2))
+    checked.first_draws(GenerationRequest(prompt="a knee-length skirt", sketch_front=sketch, seed=0, steps=2))
+    checked.first_draws(GenerationRequest(prompt="a knee-length skirt", seed=0, steps=2))
+    assert calls == [(3, pytest.approx(SKETCH_LED_SKETCH_GUIDANCE)), (2, None), (2, None)]
 
 
 def test_the_feeds_without_the_sketch_are_those_of_the_request_without_it(generators):

@@ -28,6 +28,7 @@ from service.pattern.representation import NUM_SLOTS
 TEXT_WIDTH = 384
 BODY_VALUES = 26
 SKETCH_VIEWS = 2
+FUSION_SHAPE = ("fusion_depth", "sketch_channels", "sketch_blocks")  # the DiTConfig fields that shape the fusion
 
 
 @dataclass
@@ -38,6 +39,9 @@ class DiTConfig:
     mlp_ratio: float = 4.0
     fusion_depth: int = 2  # the light transformer that fuses sketch and body tokens
     sketch_channels: int = 32
+    # 3x3 residual conv blocks after each of the sketch CNN's first two stages. Without them (0, generators up to
+    # 1.7.0) the CNN is three patchifying convolutions: a line's neighbours are seen only through the fusion's attention.
+    sketch_blocks: int = 0
     with_conditions: bool = False  # step 2 modules present
     slot_values: int = 48  # values per slot token: the auto-encoder's groups x latent_dim (1.x: 8 x 6)
     # A zero-initialised linear layer between eq. 4's normalization and the addition, so that step 2 starts
@@ -85,15 +89,29 @@ class TimestepEmbedder(nn.Module):
         return self.mlp(timestep_embedding(t, self.frequency_dim))  # (B, D)
 
 
+class ConvBlock(nn.Module):
+    """A residual block of two 3x3 convolutions at one resolution of the sketch CNN: (N, C, H, W) -> (N, C, H, W)."""
+
+    def __init__(self, channels: int):
+        super().__init__()
+        self.conv1 = nn.Conv2d(channels, channels, 3, padding=1)
+        self.conv2 = nn.Conv2d(channels, channels, 3, padding=1)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return x + self.conv2(F.gelu(self.conv1(x)))  # (N, C, H, W)
+
+
 class SketchEmbedder(nn.Module):
     """Front and back sketches (B, 2, S, S) -> tokens (B, 2 * (S/16)^2, D): a small strided CNN per view."""
 
-    def __init__(self, width: int, channels: int):
+    def __init__(self, width: int, channels: int, blocks: int = 0):
         super().__init__()
         c = channels
         self.cnn = nn.Sequential(
             nn.Conv2d(1, c, 4, stride=4), nn.GELU(),  # (S/4)
+            *(ConvBlock(c) for _ in range(blocks)),  # (S/4)
             nn.Conv2d(c, 2 * c, 2, stride=2), nn.GELU(),  # (S/8)
+            *(ConvBlock(2 * c) for _ in range(blocks)),  # (S/8)
             nn.Conv2d(2 * c, width, 2, stride=2),  # (S/16)
         )
         tokens = (SKETCH_SIZE // 16) ** 2
@@ -182,7 +200,7 @@ class SketchBodyFusion(nn.Module):
     def __init__(self, cfg: DiTConfig):
         super().__init__()
         d = cfg.width
-        self.sketch = SketchEmbedder(d, cfg.sketch_channels)
+        self.sketch = SketchEmbedder(d, cfg.sketch_channels, cfg.sketch_blocks)
         self.null_sketch = nn.Parameter(torch.zeros(1, 1, d))  # stands for every sketch token when none is given
         self.body = nn.Sequential(nn.Linear(BODY_VALUES, d), nn.SiLU(), nn.Linear(d, d))
         self.blocks = nn.ModuleList(FusionBlock(d, cfg.heads) for _ in range(cfg.fusion_depth))
@@ -316,6 +334,7 @@ def count_flops(cfg: DiTConfig, text_tokens: int = 32) -> dict[str, int]:
         c = cfg.sketch_channels
         s = SKETCH_SIZE
         cnn = SKETCH_VIEWS * ((s // 4) ** 2 * 16 * c + (s // 8) ** 2 * 4 * c * 2 * c + (s // 16) ** 2 * 4 * 2 * c * d)
+        cnn += SKETCH_VIEWS * cfg.sketch_blocks * 2 * 9 * ((s // 4) ** 2 * c * c + (s // 8) ** 2 * (2 * c) ** 2)  # two 3x3 convs a block
         fusion = cfg.fusion_depth * (tokens * (4 * d * d + 4 * d * d) + 2 * tokens * tokens * d)
         context += cnn + fusion + n * 4 * d * d + 2 * n * tokens * d
         if cfg.residual_projection:

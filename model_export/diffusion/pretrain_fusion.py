@@ -30,10 +30,10 @@ from tqdm import tqdm
 
 from model_export.data import config_from_file
 from model_export.diffusion.data import DiffusionData, prepare_diffusion_data
-from model_export.diffusion.model import DiTConfig, PatternDiT
+from model_export.diffusion.model import FUSION_SHAPE, DiTConfig, PatternDiT
 from model_export.diffusion.train import learning_rate, plot_history, sketch_and_body
 
-PRETRAIN_OPTIONS = ("fusion_depth", "sketch_channels")  # the fusion's shape; the residual projection is step 2's
+PRETRAIN_OPTIONS = FUSION_SHAPE  # the fusion's shape; the residual projection is step 2's
 
 
 @dataclass

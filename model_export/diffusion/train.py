@@ -26,11 +26,11 @@ from tqdm import tqdm
 
 from model_export.data import config_from_file
 from model_export.diffusion.data import DiffusionData, prepare_diffusion_data
-from model_export.diffusion.model import CONFIGS, DiTConfig, PatternDiT
+from model_export.diffusion.model import CONFIGS, FUSION_SHAPE, DiTConfig, PatternDiT
 from service.inference.scheduler import TRAIN_TIMESTEPS, cosine_alphas_cumprod
 
 
-FUSION_OPTIONS = ("fusion_depth", "sketch_channels", "residual_projection")  # what step 2 may set in `model_overrides`
+FUSION_OPTIONS = FUSION_SHAPE + ("residual_projection",)  # what step 2 may set in `model_overrides`
 
 
 @dataclass
@@ -198,7 +198,8 @@ def build_model(cfg: TrainConfig, slot_values: int) -> tuple[PatternDiT, float |
             fusion = {k.removeprefix("fusion."): v for k, v in donor_ckpt["model"].items() if k.startswith("fusion.")}
             if not fusion:
                 raise ValueError(f"fusion_from: {cfg.fusion_from} holds no sketch-body fusion (a step-1 checkpoint?)")
-            shaped = {key: donor_ckpt["model_config"][key] for key in ("fusion_depth", "sketch_channels", "width", "heads")}
+            defaults = DiTConfig()  # a donor made before a shape option existed has its default
+            shaped = {key: donor_ckpt["model_config"].get(key, getattr(defaults, key)) for key in FUSION_SHAPE + ("width", "heads")}
             differ = {key: (value, getattr(model.cfg, key)) for key, value in shaped.items() if value != getattr(model.cfg, key)}
             if differ:
                 raise ValueError(f"fusion_from: {cfg.fusion_from}'s fusion is shaped otherwise (its value, this model's): {differ}; "

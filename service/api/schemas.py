@@ -16,6 +16,7 @@ from ..inference.pipeline import (
     MAX_STEPS,
     MIN_GUIDANCE,
     MIN_STEPS,
+    SKETCH_LED_SKETCH_GUIDANCE,
 )
 from ..pattern.spec import Specification
 from .settings import MAX_BODY_BYTES
@@ -134,7 +135,8 @@ class GenerationOptions(BaseModel):
     seed: int | None = Field(None, ge=0, le=MAX_SEED, description="random seed; chosen and returned in X-Seed when absent")
     steps: int = Field(DEFAULT_STEPS, ge=MIN_STEPS, le=MAX_STEPS, description="diffusion sampling steps")
     guidance: float = Field(DEFAULT_GUIDANCE, ge=MIN_GUIDANCE, le=MAX_GUIDANCE, allow_inf_nan=False,
-                            description="classifier-free guidance scale")
+                            description="classifier-free guidance scale; with a sketch and no prompt, the guidance "
+                                        f"toward the sketch is {SKETCH_LED_SKETCH_GUIDANCE:.3g} times this")
     num_samples: int = Field(1, ge=1, le=MAX_SAMPLES, description="patterns to generate")
     grade: bool = Field(True, description="re-size each pattern to `body` by grading, as a pattern maker grades a size, "
                                           "where the installed generator draws for the mean body; false: its own draw")

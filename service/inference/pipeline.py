@@ -170,24 +170,50 @@ def guided_sample(
     steps: int,
     guidance: float,
     clip_x0: float | None = None,
+    text_only: dict[str, np.ndarray] | None = None,
+    sketch_guidance: float | None = None,
 ) -> np.ndarray:
     """DDIM with classifier-free guidance, conditional and unconditional passes batched in one call.
 
     noise (B, 39, S); condition dicts hold arrays of batch B. Returns x_0 (B, 39, S) in scaled latent units.
     `denoiser` is the ONNX sessions here (`DenoiserSessions`) and the torch model in the parity test: its
-    `prepare(feeds)` runs once, on the conditions of both passes, and `denoiser(x, t, prepared) -> v` every step.
+    `prepare(feeds)` runs once, on the conditions of all passes, and `denoiser(x, t, prepared) -> v` every step.
+
+    With `text_only` (the conditional feeds without the sketch) and `sketch_guidance`, the guidance is composed
+    (Liu et al. 2022, "Compositional Visual Generation"): v = v_u + guidance (v_text - v_u) + sketch_guidance
+    (v_cond - v_text), a third pass a step. sketch_guidance = guidance is the two-pass sampler's result.
     """
     from .scheduler import DDIMScheduler
 
     scheduler = DDIMScheduler(steps, clip_x0=clip_x0)
     b = noise.shape[0]
-    prepared = denoiser.prepare({k: np.concatenate([conditional[k], unconditional[k]]) for k in conditional})  # (2B, ...)
+    passes = [conditional, unconditional] if text_only is None else [conditional, unconditional, text_only]
+    prepared = denoiser.prepare({k: np.concatenate([p[k] for p in passes]) for k in conditional})  # (2B or 3B, ...)
     x = noise.astype(np.float64)
     for index, t in enumerate(scheduler.timesteps):
-        v = denoiser(np.concatenate([x, x]).astype(np.float32), np.full(2 * b, t, dtype=np.int64), prepared).astype(np.float64)
-        v = v[b:] + guidance * (v[:b] - v[b:])  # (B, 39, S)
+        v = denoiser(np.concatenate([x] * len(passes)).astype(np.float32), np.full(len(passes) * b, t, dtype=np.int64),
+                     prepared).astype(np.float64)  # (passes * B, 39, S)
+        if text_only is None:
+            v = v[b:] + guidance * (v[:b] - v[b:])  # (B, 39, S)
+        else:
+            v_cond, v_uncond, v_text = v[:b], v[b:2 * b], v[2 * b:]  # (B, 39, S) each
+            v = v_uncond + guidance * (v_text - v_uncond) + sketch_guidance * (v_cond - v_text)
         x = scheduler.step(v, index, x)
     return x
+
+
+# A sketch without a prompt: the sketch reader's spec sheet names the garment, but only the sketch shows its panels.
+# There the sketch's part of the guidance is this many times the text's (`guided_sample`, composed guidance). On
+# validation [30:268] of the shared data, sketch only, 1.7.0, guidance 3: Panel Acc 48.3 / 51.3 / 55.5 / 55.5% at a
+# sketch guidance of 3 / 5 / 7 / 9, Panel L2 8.42 / 8.59 / 8.91 / 9.15 cm (docs/results.md, session 21). With a
+# prompt given, a stronger sketch guidance did not help (Panel Acc 79.0 / 79.0 / 76.5% at 3 / 5 / 7).
+SKETCH_LED_SKETCH_GUIDANCE = 7.0 / 3.0
+
+
+def sketch_led(request: GenerationRequest, conditional: dict[str, np.ndarray]) -> bool:
+    """Whether a draw is led by the sketch: no prompt given, and the sketch in the feeds (not left out by a late redraw)."""
+    present = conditional.get("sketch_present")
+    return not (request.prompt or "").strip() and present is not None and bool(present[0] > 0)
 
 
 def pad_tokens(features: np.ndarray, mask: np.ndarray, length: int) -> tuple[np.ndarray, np.ndarray]:
@@ -307,7 +333,7 @@ class PatternGenerator:
             if not pending:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
-            latents = self._latents_for(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
+            latents = self.sample_latents(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
                                         [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
             for i, latent in zip(pending, latents):
                 drawn = self._valid_pattern(latent, graded_to)
@@ -329,7 +355,7 @@ class PatternGenerator:
         check_request(request)
         feeds = self.condition_feeds(request)
         indices = list(range(request.num_samples))
-        latents = self._latents_for(feeds, request, indices, [0] * len(indices), attempt_guidance(request.guidance, 0))
+        latents = self.sample_latents(feeds, request, indices, [0] * len(indices), attempt_guidance(request.guidance, 0))
         return [self.autoencoder.decode_latent(latent) for latent in latents]
 
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
@@ -349,13 +375,18 @@ class PatternGenerator:
         graded = grade_pattern(decoded.specification, self.mean_body, body)
         return None if validate_specification(graded) else (graded, came_apart)
 
-    def _latents_for(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
-        """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers."""
+    def sample_latents(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
+        """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers, from the
+        condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding)."""
         conditional, unconditional = feeds
         n = len(indices)
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
         noise = np.stack([initial_noise(request.seed, i, a, self.denoiser.token_shape) for i, a in zip(indices, attempts)])  # (n, 39, S)
-        x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance, self.denoiser.clip_x0)
+        composed = {}
+        if sketch_led(request, conditional):
+            composed = dict(text_only=repeat(without_sketch(feeds)[0]), sketch_guidance=SKETCH_LED_SKETCH_GUIDANCE * guidance)
+        x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance,
+                           self.denoiser.clip_x0, **composed)
         latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 39 G, d)
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
 
