@@ -334,7 +334,7 @@ class PatternGenerator:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
             latents = self.sample_latents(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
-                                        [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
+                                          [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
             for i, latent in zip(pending, latents):
                 drawn = self._valid_pattern(latent, graded_to)
                 if drawn is None:
