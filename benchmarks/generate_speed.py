@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from service.conditions.body import sample_bodies  # noqa: E402
-from service.inference.pipeline import GenerationRequest, PatternGenerator, sketch_led  # noqa: E402
+from service.inference.pipeline import GenerationRequest, PatternGenerator  # noqa: E402
 
 PROMPTS = [
     "a fitted t-shirt with short sleeves",
@@ -72,7 +72,7 @@ def main() -> None:
         decode_ms.append((t3 - t2) * 1e3)
         total_ms.append((t4 - t3) * 1e3)
     flops = generator.denoiser.entry["flops"]  # {"context": once per request and pass, "step": per call and pass}
-    passes = 3 if sketch_led(request, conditional) else 2  # a sketch-led draw adds the text-only pass
+    passes = 3 if generator.sketch_led(request, conditional) else 2  # a sketch-led draw adds the text-only pass
     per_pattern = passes * flops["context"] + passes * args.steps * flops["step"]
     for name, values in (("text encoder", text_ms), ("sampler", sampler_ms), ("decode+repair", decode_ms), ("generate() end to end", total_ms)):
         print(f"{name:>22}: median {statistics.median(values):7.1f} ms, p90 {percentile(values, 90):7.1f} ms")

@@ -143,6 +143,9 @@ def test_only_a_sketch_without_a_prompt_leads_the_guidance(generators, monkeypat
     checked.first_draws(GenerationRequest(prompt="a knee-length skirt", sketch_front=sketch, seed=0, steps=2))
     checked.first_draws(GenerationRequest(prompt="a knee-length skirt", seed=0, steps=2))
     assert calls == [(3, pytest.approx(SKETCH_LED_SKETCH_GUIDANCE)), (2, None), (2, None)]
+    bare = generators[1]  # no sketch reader: no prompt to compose with, so plain guidance
+    bare.first_draws(GenerationRequest(sketch_front=sketch, seed=0, steps=2))
+    assert calls[-1] == (2, None)
 
 
 def test_the_feeds_without_the_sketch_are_those_of_the_request_without_it(generators):

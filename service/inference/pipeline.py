@@ -210,12 +210,6 @@ def guided_sample(
 SKETCH_LED_SKETCH_GUIDANCE = 7.0 / 3.0
 
 
-def sketch_led(request: GenerationRequest, conditional: dict[str, np.ndarray]) -> bool:
-    """Whether a draw is led by the sketch: no prompt given, and the sketch in the feeds (not left out by a late redraw)."""
-    present = conditional.get("sketch_present")
-    return not (request.prompt or "").strip() and present is not None and bool(present[0] > 0)
-
-
 def pad_tokens(features: np.ndarray, mask: np.ndarray, length: int) -> tuple[np.ndarray, np.ndarray]:
     """(B, L, D), (B, L) -> padded to `length` tokens (padding masked out)."""
     b, current, d = features.shape
@@ -375,6 +369,14 @@ class PatternGenerator:
         graded = grade_pattern(decoded.specification, self.mean_body, body)
         return None if validate_specification(graded) else (graded, came_apart)
 
+    def sketch_led(self, request: GenerationRequest, conditional: dict[str, np.ndarray]) -> bool:
+        """Whether a draw is led by the sketch: no prompt given but the sketch reader's, and the sketch in the feeds
+        (not left out by a late redraw). Without a reader the text pass would be the unconditional one, and composing
+        would only scale the guidance: that is not what was measured."""
+        present = conditional.get("sketch_present")
+        return (self.sketch_reader is not None and not (request.prompt or "").strip()
+                and present is not None and bool(present[0] > 0))
+
     def sample_latents(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers, from the
         condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding)."""
@@ -383,7 +385,7 @@ class PatternGenerator:
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
         noise = np.stack([initial_noise(request.seed, i, a, self.denoiser.token_shape) for i, a in zip(indices, attempts)])  # (n, 39, S)
         composed = {}
-        if sketch_led(request, conditional):
+        if self.sketch_led(request, conditional):
             composed = dict(text_only=repeat(without_sketch(feeds)[0]), sketch_guidance=SKETCH_LED_SKETCH_GUIDANCE * guidance)
         x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance,
                            self.denoiser.clip_x0, **composed)
