@@ -33,8 +33,6 @@ from model_export.diffusion.data import DiffusionData, prepare_diffusion_data
 from model_export.diffusion.model import FUSION_SHAPE, DiTConfig, PatternDiT
 from model_export.diffusion.train import learning_rate, plot_history, sketch_and_body
 
-PRETRAIN_OPTIONS = FUSION_SHAPE  # the fusion's shape; the residual projection is step 2's
-
 
 @dataclass
 class FusionPretrainConfig:
@@ -42,7 +40,8 @@ class FusionPretrainConfig:
     model_dir: str = "service/models"
     out_dir: str = "runs/fusion_pretrain"
     init_from: str = ""  # the step-1 checkpoint the fusion is made for (its width, heads and latent scale)
-    model_overrides: dict = field(default_factory=dict)  # PRETRAIN_OPTIONS only; step 2 must set the same
+    # FUSION_SHAPE fields only (the residual projection is step 2's); step 2 must set the same
+    model_overrides: dict = field(default_factory=dict)
     batch_size: int = 128
     learning_rate: float = 1e-3
     min_learning_rate: float = 2e-5
@@ -63,9 +62,9 @@ class FusionPretrainConfig:
 
 def fusion_model_config(cfg: FusionPretrainConfig, step1: dict) -> DiTConfig:
     """The step-2 model config of `step1`'s checkpoint with this fusion's options."""
-    other = sorted(set(cfg.model_overrides) - set(PRETRAIN_OPTIONS))
+    other = sorted(set(cfg.model_overrides) - set(FUSION_SHAPE))
     if other:
-        raise ValueError(f"model_overrides {other}: the fusion's pretraining takes only {list(PRETRAIN_OPTIONS)}")
+        raise ValueError(f"model_overrides {other}: the fusion's pretraining takes only {list(FUSION_SHAPE)}")
     if step1["model_config"].get("with_conditions"):
         raise ValueError(f"init_from: {cfg.init_from} is a step-2 checkpoint; the fusion is pretrained for a step-1 model")
     model_cfg = DiTConfig(**{**step1["model_config"], **cfg.model_overrides, "with_conditions": True, "residual_projection": False})
