@@ -100,6 +100,16 @@ def cmd_export(args) -> int:
         print(f"exported {entry['name']} {entry['version']} ({entry['members']} member(s), {entry['parameters']:,} parameters): "
               f"parity torch vs onnx {entry['parity_max_abs']:.2e}; validation all four of each member {validation}")
         return 0
+    if args.model == "slot-reader":
+        from model_export.reader.export import export_slot_reader
+
+        entry = export_slot_reader(args.ckpt or "runs/slot_reader/ckpt.pt", args.model_dir, version, data=args.data)
+        validation = entry["training"]["validation"]
+        print(f"exported {entry['name']} {entry['version']} ({entry['parameters']:,} parameters): parity torch vs onnx "
+              f"{entry['parity_max_abs']:.2e}; empty slot from {entry['empty_slot_latent']['patterns']} patterns of "
+              f"{entry['latent_space']['autoencoder_version']}; validation set exact {validation.get('set_exact', float('nan')):.3f}, "
+              f"sure-empty all right {validation.get('sure_empty_all_right', float('nan')):.3f}")
+        return 0
     if args.model == "diffusion":
         from model_export.diffusion.export import export_diffusion, split_installed
         from service.inference.pipeline import DIFFUSION as DIFFUSION_NAME
@@ -200,9 +210,11 @@ def register(commands) -> None:
     p.set_defaults(run=cmd_train)
 
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")
-    p.add_argument("model", choices=["ae", "diffusion", "text", "reader"])
-    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt or runs/reader/ckpt.pt; "
-                                               "reader: several, comma-separated, export as one ensemble)")
+    p.add_argument("model", choices=["ae", "diffusion", "text", "reader", "slot-reader"])
+    p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt, runs/reader/ckpt.pt or "
+                                               "runs/slot_reader/ckpt.pt; reader: several, comma-separated, export as one ensemble)")
+    p.add_argument("--data", default="../shared/data/garmentcodedata",
+                   help="slot-reader: the GarmentCodeData-layout folder whose training patterns give the empty slot's latent")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default=None, help="the exported version (default 1.0.0; --split-installed: the installed one)")
     p.add_argument("--requantize", action="store_true",

@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from service.pattern import panel_slots
@@ -31,3 +32,15 @@ def test_an_unknown_panel_name_is_a_clear_error():
 def test_two_bottoms_in_one_pattern_are_an_error():
     with pytest.raises(panel_slots.PanelNameError, match="different bottoms"):
         panel_slots.pattern_bottom_family(["pant_f_l", "skirt_panel_3"])
+
+
+def test_mirrored_slots_swap_left_and_right_and_keep_the_bottoms():
+    from service.pattern.panel_slots import FIRST_BOTTOM_SLOT, MIRRORED_SLOTS, NUM_SLOTS, UPPER_SLOTS, occupied_slots
+
+    assert sorted(MIRRORED_SLOTS) == list(range(NUM_SLOTS))  # a permutation
+    np.testing.assert_array_equal(MIRRORED_SLOTS[MIRRORED_SLOTS], np.arange(NUM_SLOTS))  # its own inverse
+    assert UPPER_SLOTS[MIRRORED_SLOTS[UPPER_SLOTS.index("sl_right_cuff_skirt_b")]] == "sl_left_cuff_skirt_b"
+    assert UPPER_SLOTS[MIRRORED_SLOTS[UPPER_SLOTS.index("wb_front")]] == "wb_front"
+    np.testing.assert_array_equal(MIRRORED_SLOTS[FIRST_BOTTOM_SLOT:], np.arange(FIRST_BOTTOM_SLOT, NUM_SLOTS))
+    filled = occupied_slots(["right_sleeve_f", "right_ftorso", "left_ftorso", "skirt_front"])
+    assert filled.sum() == 4 and set(np.nonzero(filled[MIRRORED_SLOTS])[0]) == {6, 2, 4, FIRST_BOTTOM_SLOT}

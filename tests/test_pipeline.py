@@ -122,6 +122,89 @@ def test_composed_guidance_adds_a_text_only_pass_and_equals_plain_guidance_at_th
     assert np.abs(stronger - plain).max() > 1e-3
 
 
+def test_known_slot_tokens_are_held_at_their_value_and_the_rest_sampled_around_them():
+    from service.inference.pipeline import guided_sample
+
+    noise = np.random.default_rng(2).standard_normal((2, 3, 6))
+    conditional, unconditional = {"c": np.full(2, 1.0)}, {"c": np.full(2, 0.0)}
+    known = np.array([[True, False, False], [False, False, True]])  # (B, slots)
+    known_x0 = np.random.default_rng(3).uniform(-0.5, 0.5, (2, 3, 6))
+    plain = guided_sample(LinearDenoiser(), noise, conditional, unconditional, 6, 3.0)
+    held = guided_sample(LinearDenoiser(), noise, conditional, unconditional, 6, 3.0, known_x0=known_x0, known=known)
+    np.testing.assert_allclose(held[known], known_x0[known], atol=1e-12)  # the last step lands on the given x0
+    np.testing.assert_array_equal(held[~known], plain[~known])  # this denoiser reads each token alone: the rest as before
+    nothing = guided_sample(LinearDenoiser(), noise, conditional, unconditional, 6, 3.0, known_x0=known_x0, known=np.zeros_like(known))
+    np.testing.assert_array_equal(nothing, plain)
+
+
+class FixedSlotReading:
+    """A slot reader whose reading the test fixes, with the installed auto-encoder's empty slot: the skirt's code of
+    each upper slot (`empty_slot_latent` over one skirt, whose upper slots are all empty)."""
+
+    def __init__(self, autoencoder, empty, filled):
+        from model_export.reader.export import empty_slot_latent
+        from conftest import make_skirt_document
+
+        class Skirt:
+            @staticmethod
+            def load_pattern():
+                return parse_specification(make_skirt_document())
+
+        self.empty_latent, _ = empty_slot_latent(autoencoder, [Skirt()])
+        self.empty, self.filled = empty, filled
+
+    def sure_slots(self, sketch):
+        return self.empty, self.filled
+
+
+def test_the_slots_a_sketch_leaves_empty_stay_empty(generators, monkeypatch):
+    from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch
+    from service.pattern.panel_slots import FIRST_BOTTOM_SLOT, occupied_slots
+    from conftest import make_skirt_document
+
+    pytest.importorskip("torch")
+    checked, bare = generators
+    if "sketch" not in checked.denoiser.conditions:
+        pytest.skip("the installed generator takes no sketch")
+    assert bare.slot_reader is None  # the bare model fills every slot as its denoiser does
+    sketch = preprocess_sketch(draw_sketch(parse_specification(make_skirt_document()), "front", StrokeStyle(width_px=3)))
+    upper = np.arange(39) < FIRST_BOTTOM_SLOT  # a skirt's drawing: no sleeves, bodice, collar or hood
+    request = GenerationRequest(prompt="a maxi dress with long sleeves", sketch_front=sketch, seed=0, steps=6)
+    free = [d for d in checked.first_draws(request) if d.specification is not None]
+    assert free and occupied_slots(free[0].specification.pattern.panels)[upper].any()  # the prompt's bodice, unheld
+    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(checked.autoencoder, upper, np.zeros(39, dtype=bool)))
+    np.testing.assert_array_equal(checked.empty_slots(request), upper)
+    draws = [d for d in checked.first_draws(request) if d.specification is not None]
+    assert draws  # the prompt asks for a bodice the sketch shows empty: the sketch's empty slots win, the skirt stays
+    for draw in draws:
+        filled = occupied_slots(draw.specification.pattern.panels)
+        assert filled.any() and not filled[upper].any()
+    assert checked.empty_slots(GenerationRequest(prompt="a skirt")) is None  # no sketch: nothing is held
+
+
+def test_a_draw_that_leaves_empty_a_slot_the_sketch_surely_fills_is_redrawn(generators, monkeypatch):
+    from service.inference.pipeline import MAX_GENERATION_ATTEMPTS
+    from service.pattern.panel_slots import SLOT_OF_NAME
+
+    checked, _ = generators
+    if "sketch" not in checked.denoiser.conditions:
+        pytest.skip("the installed generator takes no sketch")
+    hood = np.zeros(39, dtype=bool)
+    hood[[SLOT_OF_NAME["left_hood"], SLOT_OF_NAME["right_hood"]]] = True  # a reading no skirt can satisfy
+    monkeypatch.setattr(checked, "sure_slots", lambda request: (np.zeros(39, dtype=bool), hood))
+    attempts = []
+    original = checked.sample_latents
+
+    def counting(feeds, request, indices, tries, guidance):
+        attempts.append(tries[0])
+        return original(feeds, request, indices, tries, guidance)
+
+    monkeypatch.setattr(checked, "sample_latents", counting)
+    spec = checked.generate(GenerationRequest(prompt="a knee-length pencil skirt", seed=0, steps=4))[0]
+    assert attempts == list(range(MAX_GENERATION_ATTEMPTS))  # every draw missed the hood: all were drawn
+    assert not {"left_hood", "right_hood"} & set(spec.pattern.panels)  # and the best of them is still returned
+
+
 def test_only_a_sketch_without_a_prompt_leads_the_guidance(generators, monkeypatch):
     from service.conditions.sketch import StrokeStyle, draw_sketch, preprocess_sketch
     from service.inference.pipeline import SKETCH_LED_SKETCH_GUIDANCE
@@ -134,9 +217,9 @@ def test_only_a_sketch_without_a_prompt_leads_the_guidance(generators, monkeypat
     calls = []  # (passes, sketch guidance) of each sampling
     original = pipeline_module.guided_sample
 
-    def spy(denoiser, noise, conditional, unconditional, steps, guidance, clip_x0=None, text_only=None, sketch_guidance=None):
+    def spy(denoiser, noise, conditional, unconditional, steps, guidance, clip_x0=None, text_only=None, sketch_guidance=None, **known):
         calls.append((2 if text_only is None else 3, sketch_guidance and sketch_guidance / guidance))
-        return original(denoiser, noise, conditional, unconditional, steps, guidance, clip_x0, text_only, sketch_guidance)
+        return original(denoiser, noise, conditional, unconditional, steps, guidance, clip_x0, text_only, sketch_guidance, **known)
 
     monkeypatch.setattr(pipeline_module, "guided_sample", spy)
     checked.first_draws(GenerationRequest(sketch_front=sketch, seed=0, steps=2))

@@ -174,3 +174,54 @@ def test_reader_training_resumes_and_exports_an_onnx_reader_that_matches_torch(s
         assert tripled.read(sketch).attributes == single.read(sketch).attributes
     with pytest.raises(ValueError, match="ensemble"):  # a single reader's file holds logits, not log-probabilities
         export_reader([tmp_path / "run" / "ckpt.pt"], tmp_path / "models", keep_installed=True)
+
+
+def test_the_slot_reader_learns_filled_slots_and_exports_with_the_empty_slot_latent(small_reader_set, tmp_path):
+    import shutil
+
+    from model_export.data import find_samples
+    from model_export.reader.export import export_slot_reader
+    from model_export.reader.train import TrainConfig, slot_metrics, train
+    from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
+    from service.inference.models import MODEL_DIR, ModelUnavailable
+    from service.inference.sketch_reader import SLOT_READER, SlotReaderRuntime
+    from service.pattern.panel_slots import NUM_SLOTS, occupied_slots
+    from model_export.reader.data import load_reader_set
+
+    src, out, _ = small_reader_set
+    data = load_reader_set(out)
+    expected = np.stack([occupied_slots(s.load_pattern().pattern.panels) for s in find_samples(src)])
+    np.testing.assert_array_equal(data["slots"], expected)  # (10, 39): the panels each drawing shows
+    # The figures count what they say: a perfect reading, then one that calls a filled slot surely empty.
+    sure = np.where(expected, 9.0, -9.0)
+    perfect = slot_metrics(sure, expected)
+    assert perfect["set_exact"] == perfect["count_right"] == perfect["sure_empty_all_right"] == perfect["sure_empty_precision"] == 1.0
+    wrong = sure.copy()
+    wrong[0, np.nonzero(expected[0])[0][0]] = -9.0
+    assert slot_metrics(wrong, expected)["sure_empty_all_right"] == pytest.approx(0.9)
+
+    cfg = TrainConfig(data_dirs=(str(out),), out_dir=str(tmp_path / "run"), batch_size=4, max_steps=3, eval_interval=3, threads=1,
+                      labels="slots", model_overrides={"channels": (4, 4, 8, 8, 8), "hidden": 16})
+    result = train(cfg)
+    assert result["step"] == 3 and 0.0 <= result["metrics"]["set_exact"] <= 1.0
+    try:
+        installed = PatternAutoEncoderRuntime(MODEL_DIR, reference=True)
+    except ModelUnavailable as error:
+        pytest.skip(f"the auto-encoder is not installed: {error}")
+    models = tmp_path / "models"
+    models.mkdir()
+    for path in [MODEL_DIR / "manifest.json", *MODEL_DIR.glob("ae_*")]:
+        shutil.copy(path, models / path.name)
+    entry = export_slot_reader(tmp_path / "run" / "ckpt.pt", models, data=src, patterns=8)
+    assert entry["name"] == SLOT_READER and entry["parity_max_abs"] < 1e-4
+    assert entry["latent_space"] == latent_space_of(installed)
+    reader = SlotReaderRuntime(models)
+    assert reader.empty_latent.shape == tuple(installed.latent_shape)
+    np.testing.assert_array_equal(reader.empty_latent, installed.quantize(reader.empty_latent))  # on the code grid
+    filled = reader.filled((np.random.default_rng(0).random((128, 128)) > 0.9).astype(np.float32))
+    assert filled.shape == (NUM_SLOTS,) and ((filled > 0) & (filled < 1)).all()
+    with pytest.raises(ValueError, match="not a slot reader"):  # an attribute reader's checkpoint
+        attributes = TrainConfig(data_dirs=(str(out),), out_dir=str(tmp_path / "attr"), batch_size=4, max_steps=1, eval_interval=1,
+                                 threads=1, model_overrides={"channels": (4, 4, 8, 8, 8), "hidden": 16})
+        train(attributes)
+        export_slot_reader(tmp_path / "attr" / "ckpt.pt", models, data=src, patterns=8)

@@ -8,10 +8,11 @@ of them forced to the fashion-flat look (`sketch.StrokeStyle.look == "flat"`), t
 One more drawing shows the panels as GarmentCode lays them out flat around the body (`projected_views`): there
 trouser legs hang straight side by side and sleeves stand out from the shoulders, as in fashion flats.
 Each drawing goes through `preprocess_sketch`, as an upload does. The labels are the reader's heads
-(`service.inference.sketch_reader.READER_HEADS`) read from the design parameters by `design_attributes`.
+(`service.inference.sketch_reader.READER_HEADS`) read from the design parameters by `design_attributes`, and
+the panel slots the pattern fills, for the slot reader (`model_export/reader/train.py`, `labels: slots`).
 
     reader_set.npz   sketches (N, K + 1, 128, 128) uint8 (the last one flat-laid), labels (N, heads) int64 (-1: does not apply),
-                     validation (N,) bool, ids (N,)
+                     slots (N, 39) bool, validation (N,) bool, ids (N,)
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from service.conditions.sketch import (
     SKETCH_SIZE, SketchError, draped_views, draw_outlines, preprocess_sketch, projected_views, random_style,
 )
 from service.inference.sketch_reader import READER_HEADS, reader_labels
+from service.pattern.panel_slots import occupied_slots
 from service.pattern.spec import SpecificationError
 
 READER_SET = "reader_set.npz"
@@ -73,7 +75,7 @@ def build_reader_set(src: str | Path, out: str | Path, variants: int = 3, seed: 
     samples = find_samples(src)[: limit or None]
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    sketches, labels, ids, skipped = [], [], [], []
+    sketches, labels, slots, ids, skipped = [], [], [], [], []
     started = time.perf_counter()
     for sample in tqdm(samples, desc="reader set", unit="sample"):
         attributes = design_attributes(sample_design(sample))
@@ -84,10 +86,11 @@ def build_reader_set(src: str | Path, out: str | Path, variants: int = 3, seed: 
             continue
         sketches.append(drawings)
         labels.append(reader_labels(dataclasses.asdict(attributes)))
+        slots.append(occupied_slots(sample.load_pattern().pattern.panels))
         ids.append(sample.sample_id)
     seconds = time.perf_counter() - started
     validation = np.array([is_validation_id(i) for i in ids])
-    np.savez_compressed(out / READER_SET, sketches=np.stack(sketches), labels=np.stack(labels), validation=validation, ids=np.array(ids))
+    np.savez_compressed(out / READER_SET, sketches=np.stack(sketches), labels=np.stack(labels), slots=np.stack(slots), validation=validation, ids=np.array(ids))
     summary = {"source": str(src), "samples": len(ids), "validation": int(validation.sum()), "variants": variants, "seed": seed,
                "heads": list(READER_HEADS), "skipped": skipped, "seconds": round(seconds, 1),
                "drawings_per_second": round(len(ids) * variants / max(seconds, 1e-9), 1)}

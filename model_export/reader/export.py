@@ -16,9 +16,12 @@ import torch
 from model_export.reader.model import ReaderConfig, ReaderEnsemble, SketchReader
 from service.conditions.sketch import SKETCH_SIZE
 from service.inference.models import MODEL_DIR, sha256_of, set_model_entry
-from service.inference.sketch_reader import HEAD_SIZES, READER_HEADS, SKETCH_READER, reading_from_logits
+from service.inference.sketch_reader import (
+    EMPTY_SLOT_BELOW, HEAD_SIZES, READER_HEADS, SKETCH_READER, SLOT_READER, filled_probabilities, reading_from_logits,
+)
 
 READER_FILE = "sketch_reader.onnx"
+SLOT_READER_FILE = "slot_reader.onnx"
 
 
 def load_reader(path: str | Path) -> tuple[SketchReader, dict]:
@@ -37,7 +40,12 @@ def export_onnx(model: torch.nn.Module, path: str | Path) -> None:
                           dynamic_axes={"sketch": {0: "batch"}, "logits": {0: "batch"}}, opset_version=17, dynamo=False)
 
 
-def reader_parity(model: Callable[[torch.Tensor], torch.Tensor], path: str | Path, drawings: int = 16, seed: int = 0) -> tuple[float, bool]:
+def _same_readings(expected: np.ndarray, got: np.ndarray) -> bool:
+    return all(reading_from_logits(a).attributes == reading_from_logits(b).attributes for a, b in zip(expected, got))
+
+
+def reader_parity(model: Callable[[torch.Tensor], torch.Tensor], path: str | Path, drawings: int = 16, seed: int = 0,
+                  same: Callable[[np.ndarray, np.ndarray], bool] = _same_readings) -> tuple[float, bool]:
     """(max |torch - onnx| of the logits, whether every reading is the same) on random sparse drawings."""
     import onnxruntime as ort
 
@@ -45,8 +53,7 @@ def reader_parity(model: Callable[[torch.Tensor], torch.Tensor], path: str | Pat
     with torch.no_grad():
         expected = model(torch.from_numpy(sketches)).numpy()
     got = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"sketch": sketches})[0]
-    same = all(reading_from_logits(a).attributes == reading_from_logits(b).attributes for a, b in zip(expected, got))
-    return float(np.abs(expected - got).max()), same
+    return float(np.abs(expected - got).max()), same(expected, got)
 
 
 def merged_readers(first: "onnx.ModelProto", first_members: int, second: "onnx.ModelProto", second_members: int) -> "onnx.ModelProto":
@@ -136,4 +143,72 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
         "metrics": metrics or {},
     }
     set_model_entry(SKETCH_READER, entry, model_dir)
+    return entry
+
+
+def empty_slot_latent(autoencoder, samples: list) -> tuple[np.ndarray, int]:
+    """The latent of an empty slot, (39 G, d): per value, the commonest code among the slot's groups in the float
+    encoder's codes of these patterns where the slot is empty (an empty slot's codes vary a little with the rest of
+    the garment: mean spread 0.01 of a level on 300 training patterns of 1.2.0). Returns it and the patterns used."""
+    from service.pattern.panel_slots import NUM_SLOTS, occupied_slots
+
+    codes, filled = [], []
+    for sample in samples:
+        spec = sample.load_pattern()
+        codes.append(autoencoder.encode_latent(spec).reshape(NUM_SLOTS, -1))  # (39, G d)
+        filled.append(occupied_slots(spec.pattern.panels))
+    codes, filled = np.stack(codes), np.stack(filled)  # (N, 39, G d), (N, 39)
+    empty = np.zeros(codes.shape[1:], dtype=np.float32)
+    for slot in range(NUM_SLOTS):
+        rows = codes[~filled[:, slot], slot]  # (M, G d)
+        if not len(rows):
+            continue  # a slot every pattern fills stays at 0, the middle code
+        for j in range(rows.shape[1]):
+            values, counts = np.unique(rows[:, j], return_counts=True)
+            empty[slot, j] = values[counts.argmax()]
+    return empty.reshape(autoencoder.latent_shape), len(samples)
+
+
+def _same_empty_slots(expected: np.ndarray, got: np.ndarray) -> bool:
+    return bool(np.array_equal(filled_probabilities(expected) < EMPTY_SLOT_BELOW, filled_probabilities(got) < EMPTY_SLOT_BELOW))
+
+
+def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", data: str | Path | None = None,
+                       patterns: int = 400) -> dict:
+    """The slot reader (a reader checkpoint trained with `labels: slots`) as ONNX, with its manifest entry: the
+    latent of an empty slot in the installed auto-encoder's latent space, from the first `patterns` training
+    patterns of `data` (a GarmentCodeData-layout folder), and that space's id."""
+    from model_export.data import find_samples, split_samples
+    from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
+    from service.pattern.panel_slots import NUM_SLOTS
+
+    model, ckpt = load_reader(ckpt_path)
+    if model.cfg.outputs != NUM_SLOTS or ckpt["train_config"].get("labels") != "slots":
+        raise ValueError(f"{ckpt_path} is not a slot reader (trained with labels: slots)")
+    path = Path(model_dir) / SLOT_READER_FILE
+    export_onnx(model, path)
+    parity, same = reader_parity(model, path, same=_same_empty_slots)
+    if parity > 1e-4 or not same:
+        raise RuntimeError(f"the ONNX slot reader disagrees with torch: max |d logits| {parity:.2e}, same empty slots {same}")
+    autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: the codes the generator learned
+    train, _ = split_samples(find_samples(data or "../shared/data/garmentcodedata"))
+    empty, used = empty_slot_latent(autoencoder, train[:patterns])
+    last = ckpt["history"][-1] if ckpt["history"] else {}
+    entry = {
+        "name": SLOT_READER,
+        "version": version,
+        "exported": datetime.date.today().isoformat(),
+        "files": {"reader": {"path": SLOT_READER_FILE, "sha256": sha256_of(path)}},
+        "conditions": ["sketch"],
+        "empty_below": EMPTY_SLOT_BELOW,
+        "model_config": ckpt["model_config"],
+        "parameters": sum(p.numel() for p in model.parameters()),
+        "training": {"step": ckpt["step"], "minutes": round(ckpt["elapsed"], 1), "seed": ckpt["train_config"]["seed"],
+                     "data_dirs": list(ckpt["train_config"]["data_dirs"]), "batch_size": ckpt["train_config"]["batch_size"],
+                     "learning_rate": ckpt["train_config"]["learning_rate"], "validation": last},
+        "parity_max_abs": parity,
+        "latent_space": latent_space_of(autoencoder),
+        "empty_slot_latent": {"patterns": used, "codes": empty.tolist()},
+    }
+    set_model_entry(SLOT_READER, entry, model_dir)
     return entry

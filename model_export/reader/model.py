@@ -1,6 +1,9 @@
 """The sketch reader: five strided convolutions over the preprocessed sketch, one linear layer of all heads.
 
-    sketch (B, 1, 128, 128) -> conv stages -> (B, 192, 4, 4) -> flatten -> MLP -> logits (B, NUM_LOGITS)
+    sketch (B, 1, 128, 128) -> conv stages -> (B, 192, 4, 4) -> flatten -> MLP -> logits (B, outputs)
+
+The same network reads the garment's attributes (`outputs` = NUM_LOGITS, the heads' classes) or, as the slot
+reader, which of the 39 panel slots the garment fills (`outputs` = NUM_SLOTS, one independent logit each).
 
 The flattened 4 x 4 map keeps where the ink is (a long skirt fills the square top to bottom, a top is wide),
 which a global pooling would lose. About 47 M multiply-adds per drawing: well under a millisecond on a core.
@@ -22,6 +25,7 @@ class ReaderConfig:
     channels: tuple[int, ...] = (32, 64, 96, 128, 192)
     hidden: int = 256
     dropout: float = 0.2
+    outputs: int = NUM_LOGITS
 
 
 class SketchReader(nn.Module):
@@ -36,10 +40,10 @@ class SketchReader(nn.Module):
         self.features = nn.Sequential(*stages)
         side = SKETCH_SIZE // 2 ** len(cfg.channels)  # 4
         self.head = nn.Sequential(nn.Flatten(), nn.Dropout(cfg.dropout), nn.Linear(c_in * side * side, cfg.hidden), nn.GELU(),
-                                  nn.Dropout(cfg.dropout), nn.Linear(cfg.hidden, NUM_LOGITS))
+                                  nn.Dropout(cfg.dropout), nn.Linear(cfg.hidden, cfg.outputs))
 
     def forward(self, sketch: torch.Tensor) -> torch.Tensor:
-        """sketch (B, 1, 128, 128), ink 1 -> logits (B, NUM_LOGITS), the heads' logits concatenated."""
+        """sketch (B, 1, 128, 128), ink 1 -> logits (B, outputs): the heads' logits concatenated, or one per slot."""
         return self.head(self.features(sketch))  # (B, 192, 4, 4) -> (B, NUM_LOGITS)
 
 

@@ -5,6 +5,10 @@ data), augmented on the fly (mirror, stroke thickness, a small shift and scale),
 on every head that applies. Validation reports each head's accuracy and the four properties of the
 recognition check (kind, sleeves or not, hood or not, skirt or pants) read jointly as the service reads them.
 Checkpoints are resumable; the run stops at `max_steps` or `max_minutes`.
+
+With `labels: slots` the same network is trained as the slot reader: one logit per panel slot, binary cross-entropy
+on which slots the drawn pattern fills (a mirrored drawing shows the mirrored slots), validated by how often the
+whole set, and the slots it is sure are empty (`EMPTY_SLOT_BELOW`), are right.
 """
 
 from __future__ import annotations
@@ -23,7 +27,8 @@ from model_export.data import config_from_file
 from model_export.reader.data import load_reader_set
 from model_export.reader.model import ReaderConfig, SketchReader
 from service.conditions.attributes import GarmentAttributes, recognition_properties
-from service.inference.sketch_reader import HEAD_SIZES, IGNORE, READER_HEADS, reading_from_logits
+from service.inference.sketch_reader import EMPTY_SLOT_BELOW, HEAD_SIZES, IGNORE, NUM_LOGITS, READER_HEADS, reading_from_logits
+from service.pattern.panel_slots import MIRRORED_SLOTS, NUM_SLOTS
 
 HEAD_INDEX = {head: h for h, head in enumerate(READER_HEADS)}
 
@@ -42,6 +47,7 @@ class TrainConfig:
     kind_weight: float = 2.0
     threads: int = 2
     seed: int = 0
+    labels: str = "attributes"  # or "slots": the slot reader
     model_overrides: dict | None = None
 
     @classmethod
@@ -71,8 +77,9 @@ def group_weights(labels: np.ndarray) -> np.ndarray:
     return weights / weights.sum()
 
 
-def augment(batch: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
-    """(B, 1, H, W) -> the same drawings mirrored half the time, thickened or thinned, shifted and scaled a little."""
+def augment(batch: torch.Tensor, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+    """(B, 1, H, W) -> (the same drawings mirrored half the time, thickened or thinned, shifted and scaled a little;
+    which were mirrored (B,) bool)."""
     b = batch.shape[0]
     flip = torch.rand(b, generator=generator) < 0.5
     batch = torch.where(flip[:, None, None, None], batch.flip(-1), batch)
@@ -85,7 +92,7 @@ def augment(batch: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
     theta[:, 0, 0] = theta[:, 1, 1] = scale
     theta[:, :, 2] = shift
     grid = F.affine_grid(theta, list(batch.shape), align_corners=False)
-    return F.grid_sample(batch, grid, align_corners=False, padding_mode="zeros")
+    return F.grid_sample(batch, grid, align_corners=False, padding_mode="zeros"), flip
 
 
 def reader_loss(logits: torch.Tensor, labels: torch.Tensor, kind_weight: float) -> torch.Tensor:
@@ -100,12 +107,38 @@ def reader_loss(logits: torch.Tensor, labels: torch.Tensor, kind_weight: float) 
     return total
 
 
+def slot_loss(logits: torch.Tensor, slots: torch.Tensor) -> torch.Tensor:
+    """Binary cross-entropy of each slot's logit (B, 39) against whether the pattern fills it (B, 39), summed over
+    the slots (a missed gore weighs as much in a skirt of 15 slots as a missed hood in a top)."""
+    return F.binary_cross_entropy_with_logits(logits, slots.float(), reduction="none").sum(-1).mean()
+
+
+def slot_metrics(logits: np.ndarray, slots: np.ndarray) -> dict:
+    """The slot reader's figures on (N, 39) logits against (N, 39) filled slots: per-slot accuracy, the whole set and
+    the panel count right (at p = 0.5), and for the sampler's use (`EMPTY_SLOT_BELOW`): the share of the slots it is
+    sure are empty that are, and of drawings where no filled slot is called empty so."""
+    filled = logits > 0.0
+    sure_empty = 1.0 / (1.0 + np.exp(-logits)) < EMPTY_SLOT_BELOW
+    return {"slot_accuracy": float((filled == slots).mean()), "set_exact": float((filled == slots).all(1).mean()),
+            "count_right": float((filled.sum(1) == slots.sum(1)).mean()),
+            "sure_empty_share": float(sure_empty[~slots].mean()),
+            "sure_empty_precision": float((~slots[sure_empty]).mean()) if sure_empty.any() else 1.0,
+            "sure_empty_all_right": float((~(sure_empty & slots)).all(1).mean())}
+
+
 @torch.no_grad()
-def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarray, batch: int = 256) -> dict:
-    """Accuracy per head (where it applies) and of the four coarse properties, on (N, 128, 128) uint8 drawings."""
+def model_logits(model: SketchReader, sketches: np.ndarray, batch: int = 256) -> np.ndarray:
+    """(N, 128, 128) uint8 drawings -> (N, outputs) logits, in eval mode."""
     model.eval()
     logits = np.concatenate([model(torch.from_numpy(sketches[i:i + batch]).float()[:, None] / 255.0).numpy()
                              for i in range(0, len(sketches), batch)])
+    model.train()
+    return logits
+
+
+def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarray, batch: int = 256) -> dict:
+    """Accuracy per head (where it applies) and of the four coarse properties, on (N, 128, 128) uint8 drawings."""
+    logits = model_logits(model, sketches, batch)
     metrics, start = {}, 0
     for h, (head, size) in enumerate(zip(READER_HEADS, HEAD_SIZES)):
         applies = labels[:, h] != IGNORE
@@ -116,15 +149,18 @@ def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarra
     for k, name in enumerate(("coarse_kind", "coarse_sleeves", "coarse_hood", "coarse_bottom")):
         metrics[name] = float(coarse[:, k].mean())
     metrics["coarse_all_four"] = float(coarse.all(axis=1).mean())
-    model.train()
     return metrics
 
 
-def _data(cfg: TrainConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _data(cfg: TrainConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(sketches (N, K, 128, 128), attribute labels (N, heads), filled slots (N, 39), validation (N,))."""
     parts = [load_reader_set(d) for d in cfg.data_dirs]
     variants = min(p["sketches"].shape[1] for p in parts)
     sketches = np.concatenate([p["sketches"][:, :variants] for p in parts])  # (N, K, 128, 128)
-    return sketches, np.concatenate([p["labels"] for p in parts]), np.concatenate([p["validation"] for p in parts])
+    if cfg.labels == "slots" and any("slots" not in p for p in parts):
+        raise ValueError("labels: slots needs reader sets built with their slots (`sewingldm dataset reader` again)")
+    slots = np.concatenate([p["slots"] for p in parts]) if cfg.labels == "slots" else np.zeros((len(sketches), NUM_SLOTS), bool)
+    return sketches, np.concatenate([p["labels"] for p in parts]), slots, np.concatenate([p["validation"] for p in parts])
 
 
 def train(cfg: TrainConfig) -> dict:
@@ -132,10 +168,13 @@ def train(cfg: TrainConfig) -> dict:
     torch.set_num_threads(cfg.threads)
     out = Path(cfg.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    sketches, labels, validation = _data(cfg)
+    if cfg.labels not in ("attributes", "slots"):
+        raise ValueError(f"labels: attributes or slots, not {cfg.labels!r}")
+    reads_slots = cfg.labels == "slots"
+    sketches, labels, slots, validation = _data(cfg)
     train_idx, val_idx = np.nonzero(~validation)[0], np.nonzero(validation)[0]
     weights = group_weights(labels[train_idx])
-    model_cfg = ReaderConfig(**(cfg.model_overrides or {}))
+    model_cfg = ReaderConfig(**{"outputs": NUM_SLOTS if reads_slots else NUM_LOGITS, **(cfg.model_overrides or {})})
     model = SketchReader(model_cfg)
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     ckpt_path = out / "ckpt.pt"
@@ -149,6 +188,8 @@ def train(cfg: TrainConfig) -> dict:
     generator = torch.Generator().manual_seed(cfg.seed + step)
     val_sketches = sketches[val_idx].reshape(-1, *sketches.shape[2:])  # every variant of the validation samples
     val_labels = np.repeat(labels[val_idx], sketches.shape[1], axis=0)
+    val_slots = np.repeat(slots[val_idx], sketches.shape[1], axis=0)
+    mirrored = torch.from_numpy(MIRRORED_SLOTS)
 
     def save() -> None:
         torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(), "step": step, "elapsed": elapsed,
@@ -164,18 +205,29 @@ def train(cfg: TrainConfig) -> dict:
         rows = train_idx[rng.choice(len(train_idx), cfg.batch_size, p=weights)]
         variant = rng.integers(sketches.shape[1], size=cfg.batch_size)
         batch = torch.from_numpy(sketches[rows, variant]).float()[:, None] / 255.0  # (B, 1, 128, 128)
-        loss = reader_loss(model(augment(batch, generator)), torch.from_numpy(labels[rows]), cfg.kind_weight)
+        drawings, flipped = augment(batch, generator)
+        if reads_slots:
+            filled = torch.from_numpy(slots[rows])  # (B, 39)
+            filled = torch.where(flipped[:, None], filled[:, mirrored], filled)  # a mirrored drawing shows the mirrored slots
+            loss = slot_loss(model(drawings), filled)
+        else:
+            loss = reader_loss(model(drawings), torch.from_numpy(labels[rows]), cfg.kind_weight)
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
         optimizer.step()
         step += 1
-        loss_sum, loss_n = loss_sum + float(loss), loss_n + 1
+        loss_sum, loss_n = loss_sum + loss.item(), loss_n + 1
         bar.update(1)
         if step % cfg.eval_interval == 0 or step == cfg.max_steps:
             elapsed = (time.perf_counter() - started) / 60.0
-            metrics = evaluate_reader(model, val_sketches, val_labels)
+            if reads_slots:
+                metrics = slot_metrics(model_logits(model, val_sketches), val_slots)
+                shown = {"val_set": f"{metrics['set_exact']:.3f}"}
+            else:
+                metrics = evaluate_reader(model, val_sketches, val_labels)
+                shown = {"val4": f"{metrics['coarse_all_four']:.3f}"}
             history.append({"step": step, "minutes": round(elapsed, 2), "train_loss": loss_sum / loss_n, **metrics})
-            bar.set_postfix(loss=f"{loss_sum / loss_n:.3f}", val4=f"{metrics['coarse_all_four']:.3f}")
+            bar.set_postfix(loss=f"{loss_sum / loss_n:.3f}", **shown)
             loss_sum, loss_n = 0.0, 0
             save()
     bar.close()

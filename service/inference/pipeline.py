@@ -157,6 +157,17 @@ def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
                                f"{space['autoencoder_version']}, not of the installed {autoencoder.version}: export both together")
 
 
+def check_slot_reader(slot_reader, autoencoder) -> None:
+    """The slot reader's empty-slot latent is a code of one auto-encoder: refused at load with any other."""
+    from .autoencoder import latent_space_of
+    from .models import ModelUnavailable
+
+    space = slot_reader.latent_space
+    if space["encoder_sha256"] != latent_space_of(autoencoder)["encoder_sha256"]:
+        raise ModelUnavailable(f"{slot_reader.entry['name']} {slot_reader.entry['version']} holds the empty slot of "
+                               f"{autoencoder.name} {space['autoencoder_version']}, not of the installed {autoencoder.version}: export it again")
+
+
 def initial_noise(seed: int, sample: int, attempt: int, shape: tuple[int, int]) -> np.ndarray:
     """x_T of one sample, (39, S) float32: fixed by (seed, sample index, attempt)."""
     return np.random.default_rng([seed, sample, attempt]).standard_normal(shape).astype(np.float32)
@@ -172,6 +183,8 @@ def guided_sample(
     clip_x0: float | None = None,
     text_only: dict[str, np.ndarray] | None = None,
     sketch_guidance: float | None = None,
+    known_x0: np.ndarray | None = None,
+    known: np.ndarray | None = None,
 ) -> np.ndarray:
     """DDIM with classifier-free guidance, conditional and unconditional passes batched in one call.
 
@@ -182,6 +195,9 @@ def guided_sample(
     With `text_only` (the conditional feeds without the sketch) and `sketch_guidance`, the guidance is composed
     (Liu et al. 2022, "Compositional Visual Generation"): v = v_u + guidance (v_text - v_u) + sketch_guidance
     (v_cond - v_text), a third pass a step. sketch_guidance = guidance is the two-pass sampler's result.
+
+    known (B, 39) bool with known_x0 (B, 39, S): slot tokens whose clean value is given (the slots a sketch leaves
+    empty), held there at every step (`DDIMScheduler.step`).
     """
     from .scheduler import DDIMScheduler
 
@@ -198,7 +214,7 @@ def guided_sample(
         else:
             v_cond, v_uncond, v_text = v[:b], v[b:2 * b], v[2 * b:]  # (B, 39, S) each
             v = v_uncond + guidance * (v_text - v_uncond) + sketch_guidance * (v_cond - v_text)
-        x = scheduler.step(v, index, x)
+        x = scheduler.step(v, index, x, known_x0, None if known is None else known[..., None])
     return x
 
 
@@ -232,7 +248,7 @@ class PatternGenerator:
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
         from .models import MODEL_DIR, ModelUnavailable
-        from .sketch_reader import SketchReaderRuntime
+        from .sketch_reader import SketchReaderRuntime, SlotReaderRuntime
         from .text_encoder import TextEncoderRuntime
 
         model_dir = MODEL_DIR if model_dir is None else model_dir
@@ -248,6 +264,14 @@ class PatternGenerator:
                 self.sketch_reader = SketchReaderRuntime(model_dir, threads)
             except ModelUnavailable:
                 pass  # sketches then condition the denoiser alone
+        self.slot_reader = None
+        if read_sketches and "sketch" in self.denoiser.conditions:
+            try:
+                self.slot_reader = SlotReaderRuntime(model_dir, threads)
+            except ModelUnavailable:
+                pass  # every slot is then the denoiser's to fill or leave
+            if self.slot_reader is not None:
+                check_slot_reader(self.slot_reader, self.autoencoder)
         self.check_attributes = check_attributes
         self.grades_bodies = grade_bodies and self.denoiser.entry.get("body_grading") == BODY_GRADING
         self.mean_body = complete_measurements({})  # the body a BODY_GRADING denoiser draws for
@@ -255,8 +279,9 @@ class PatternGenerator:
     def describe(self) -> list[dict]:
         entries = []
         parts = [(DIFFUSION, self.denoiser.entry), ("pattern-autoencoder", self.autoencoder.entry), ("text-encoder", self.text_encoder.entry)]
-        if self.sketch_reader is not None:
-            parts.append((self.sketch_reader.entry["name"], self.sketch_reader.entry))
+        for reader in (self.sketch_reader, self.slot_reader):
+            if reader is not None:
+                parts.append((reader.entry["name"], reader.entry))
         for name, entry in parts:
             entries.append({
                 "name": name,
@@ -321,6 +346,8 @@ class PatternGenerator:
         graded_to = body if self.grades_bodies and request.grade and request.body else None
         best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
+        sure = self.sure_slots(request) if self.check_attributes else None
+        filled = None if sure is None else sure[1]  # a draw that leaves one of these empty misses a part of the sketch
         text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
         for attempt in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
@@ -335,7 +362,7 @@ class PatternGenerator:
                     continue
                 spec, came_apart = drawn
                 # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
-                misses = _contradiction_count(requested, spec, lengths) + int(came_apart)
+                misses = _contradiction_count(requested, spec, lengths) + int(came_apart) + _slots_left_empty(filled, spec)
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, spec)
         if any(b is None for b in best):
@@ -377,9 +404,24 @@ class PatternGenerator:
         return (self.sketch_reader is not None and not (request.prompt or "").strip()
                 and present is not None and bool(present[0] > 0))
 
+    def sure_slots(self, request: GenerationRequest) -> tuple[np.ndarray, np.ndarray] | None:
+        """((39,) bool the slots the request's sketch surely leaves empty, (39,) bool those it surely fills): the
+        slot reader's reading, or None without a sketch or a slot reader. A caption names about half of a garment's
+        parts and no count of gores or tiers; the drawing shows them (docs/results.md, session 22)."""
+        if self.slot_reader is None or request.sketch_front is None:
+            return None
+        return self.slot_reader.sure_slots(request.sketch_front)
+
+    def empty_slots(self, request: GenerationRequest) -> np.ndarray | None:
+        """(39,) bool: the slots the request's sketch surely leaves empty (`sure_slots`), or None."""
+        sure = self.sure_slots(request)
+        return None if sure is None else sure[0]
+
     def sample_latents(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers, from the
-        condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding)."""
+        condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding). The slots the
+        sketch leaves empty (`empty_slots`) are held at the empty slot's latent, whether or not the attempt's feeds
+        keep the sketch."""
         conditional, unconditional = feeds
         n = len(indices)
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
@@ -387,10 +429,21 @@ class PatternGenerator:
         composed = {}
         if self.sketch_led(request, conditional):
             composed = dict(text_only=repeat(without_sketch(feeds)[0]), sketch_guidance=SKETCH_LED_SKETCH_GUIDANCE * guidance)
+        empty = self.empty_slots(request)
+        if empty is not None and empty.any():
+            empty_x0 = self.slot_reader.empty_latent.reshape(self.denoiser.token_shape) / self.denoiser.latent_scale  # (39, S)
+            composed.update(known_x0=np.repeat(empty_x0[None], n, axis=0), known=np.repeat(empty[None], n, axis=0))
         x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance,
                            self.denoiser.clip_x0, **composed)
         latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 39 G, d)
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
+
+
+def _slots_left_empty(filled: np.ndarray | None, spec) -> int:
+    """How many of the slots a sketch surely fills (`SlotReaderRuntime.sure_slots`) the pattern leaves empty."""
+    from ..pattern.panel_slots import occupied_slots
+
+    return 0 if filled is None else int((filled & ~occupied_slots(spec.pattern.panels)).sum())
 
 
 def _contradiction_count(requested, spec, lengths) -> int:

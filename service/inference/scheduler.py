@@ -38,13 +38,20 @@ class DDIMScheduler:
         self.timesteps = np.round(np.arange(total, 0, -total / steps)).astype(np.int64) - 1  # (steps,)
         self.clip_x0 = clip_x0
 
-    def step(self, v: np.ndarray, index: int, x: np.ndarray) -> np.ndarray:
-        """One update x_t -> x_{t_prev} from the model's v at self.timesteps[index]."""
+    def step(self, v: np.ndarray, index: int, x: np.ndarray, known_x0: np.ndarray | None = None,
+             known: np.ndarray | None = None) -> np.ndarray:
+        """One update x_t -> x_{t_prev} from the model's v at self.timesteps[index].
+
+        known (broadcast to x, bool) with known_x0: values whose clean value is given. Their x0 is replaced by it
+        before the update (inpainting by replacement, as in Song et al. 2021's imputation): they land on it at the
+        last step, and the model sees them there at every step, so the rest is sampled around them."""
         t = self.timesteps[index]
         abar = self.alphas_cumprod[t]
         abar_prev = self.alphas_cumprod[self.timesteps[index + 1]] if index + 1 < len(self.timesteps) else 1.0
         x0 = np.sqrt(abar) * x - np.sqrt(1.0 - abar) * v
         if self.clip_x0 is not None:
             x0 = np.clip(x0, -self.clip_x0, self.clip_x0)
+        if known is not None:
+            x0 = np.where(known, known_x0, x0)
         eps = (x - np.sqrt(abar) * x0) / np.sqrt(1.0 - abar)
         return np.sqrt(abar_prev) * x0 + np.sqrt(1.0 - abar_prev) * eps

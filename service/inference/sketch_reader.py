@@ -21,6 +21,13 @@ from ..conditions.attributes import (
 )
 
 SKETCH_READER = "sketch-reader"
+# The slot reader: the same network read as which of the 39 panel slots the drawn garment fills (its gores, tiers,
+# cuffs, collar), which no prompt states. The sampler keeps a slot empty where the reader is this sure that the
+# drawing does not show it (`PatternGenerator`), and no other.
+SLOT_READER = "sketch-slot-reader"
+EMPTY_SLOT_BELOW = 0.05
+# A draw that leaves empty a slot the reader is this sure the drawing shows is redrawn (`PatternGenerator.generate`).
+FILLED_SLOT_ABOVE = 0.95
 IGNORE = -1  # a label that does not apply (no sleeve length without a top): no loss, no reading
 
 # head -> its classes, in the order of the model's logits (the heads' logits are concatenated in this order)
@@ -157,3 +164,34 @@ class SketchReaderRuntime:
     def read(self, sketch: np.ndarray) -> SketchReading:
         """One preprocessed sketch (128, 128) -> what it shows."""
         return reading_from_logits(self.logits(sketch[None])[0])
+
+
+def filled_probabilities(logits: np.ndarray) -> np.ndarray:
+    """The slot reader's logits (..., 39) -> the probability that the drawn garment fills each slot."""
+    return 1.0 / (1.0 + np.exp(-np.asarray(logits, dtype=np.float64)))
+
+
+class SlotReaderRuntime:
+    """onnxruntime session of the committed slot reader, with the latent of an empty slot in the auto-encoder's
+    latent space it was exported for (the per-value mode of the encoder's codes of empty slots, (39 G, d))."""
+
+    def __init__(self, model_dir, threads: int | None = None):
+        import onnxruntime as ort
+
+        from .models import model_entry, session_options
+
+        self.entry = model_entry(SLOT_READER, model_dir)
+        path = Path(model_dir) / self.entry["files"]["reader"]["path"]
+        self.session = ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
+        self.empty_latent = np.asarray(self.entry["empty_slot_latent"]["codes"], dtype=np.float32)  # (39 G, d)
+        self.latent_space = self.entry["latent_space"]
+
+    def filled(self, sketch: np.ndarray) -> np.ndarray:
+        """One preprocessed sketch (128, 128) -> (39,) the probability that the garment fills each slot."""
+        logits = self.session.run(None, {"sketch": np.asarray(sketch, dtype=np.float32)[None, None]})[0]
+        return filled_probabilities(logits[0])
+
+    def sure_slots(self, sketch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One drawing -> ((39,) bool the slots it surely leaves empty, (39,) bool those it surely shows filled)."""
+        filled = self.filled(sketch)
+        return filled < EMPTY_SLOT_BELOW, filled > FILLED_SLOT_ABOVE

@@ -94,6 +94,28 @@ def slot_of(name: str) -> int:
         raise PanelNameError(f"panel name {name!r} is not one of the {len(ALL_PANEL_NAMES)} canonical panel names") from None
 
 
+def occupied_slots(names) -> np.ndarray:
+    """Which of the 39 slots a pattern with these panel names fills: (NUM_SLOTS,) bool."""
+    occupied = np.zeros(NUM_SLOTS, dtype=bool)
+    occupied[[slot_of(name) for name in names]] = True
+    return occupied
+
+
+def _mirrored_slot(slot: int) -> int:
+    """The slot of a panel's mirror image: left and right swap in the upper slots. A bottom slot keeps its index,
+    since its mirror depends on the family (a pants leg's is the other leg, a skirt front's is itself), and the
+    bottoms' slot sets are symmetric (both legs, both cuffs, every gore)."""
+    if slot >= FIRST_BOTTOM_SLOT:
+        return slot
+    name = UPPER_SLOTS[slot]
+    swapped = name.replace("right", "\0").replace("left", "right").replace("\0", "left")
+    return SLOT_OF_NAME[swapped]
+
+
+# slot -> the slot of its mirror image (a drawing flipped left to right shows these slots).
+MIRRORED_SLOTS = np.array([_mirrored_slot(k) for k in range(NUM_SLOTS)], dtype=np.int64)
+
+
 def pattern_bottom_family(names) -> str | None:
     """The bottom family a set of panel names belongs to (None without bottom); mixed families are an error."""
     families = {FAMILY_OF_NAME[n] for n in names if n in FAMILY_OF_NAME}
