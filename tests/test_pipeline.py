@@ -80,9 +80,9 @@ def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypat
     seen = []  # (attempt, whether the sketch conditions it)
     original = checked.sample_latents
 
-    def spy(feeds, request, indices, attempts, guidance):
+    def spy(feeds, request, indices, attempts, guidance, empty=None):
         seen.append((attempts[0], float(feeds[0]["sketch_present"][0])))
-        return original(feeds, request, indices, attempts, guidance)
+        return original(feeds, request, indices, attempts, guidance, empty)
 
     monkeypatch.setattr(checked, "sample_latents", spy)
     # Every draw is counted as not the garment asked for, so all attempts run whatever the installed generator draws.
@@ -174,6 +174,18 @@ def test_the_slots_a_sketch_leaves_empty_stay_empty(generators, monkeypatch):
     assert free and occupied_slots(free[0].specification.pattern.panels)[upper].any()  # the prompt's bodice, unheld
     monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(checked.autoencoder, upper, np.zeros(39, dtype=bool)))
     np.testing.assert_array_equal(checked.empty_slots(request), upper)
+    held = []  # the slots each attempt of generate() holds empty
+    original = checked.sample_latents
+
+    def spy(feeds, request, indices, attempts, guidance, empty=None):
+        held.append(empty)
+        return original(feeds, request, indices, attempts, guidance, empty)
+
+    monkeypatch.setattr(checked, "sample_latents", spy)
+    spec = checked.generate(request)[0]
+    assert held and all(np.array_equal(e, upper) for e in held) and not occupied_slots(spec.pattern.panels)[upper].any()
+    monkeypatch.undo()
+    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(checked.autoencoder, upper, np.zeros(39, dtype=bool)))
     draws = [d for d in checked.first_draws(request) if d.specification is not None]
     assert draws  # the prompt asks for a bodice the sketch shows empty: the sketch's empty slots win, the skirt stays
     for draw in draws:
@@ -195,9 +207,9 @@ def test_a_draw_that_leaves_empty_a_slot_the_sketch_surely_fills_is_redrawn(gene
     attempts = []
     original = checked.sample_latents
 
-    def counting(feeds, request, indices, tries, guidance):
+    def counting(feeds, request, indices, tries, guidance, empty=None):
         attempts.append(tries[0])
-        return original(feeds, request, indices, tries, guidance)
+        return original(feeds, request, indices, tries, guidance, empty)
 
     monkeypatch.setattr(checked, "sample_latents", counting)
     spec = checked.generate(GenerationRequest(prompt="a knee-length pencil skirt", seed=0, steps=4))[0]
@@ -268,6 +280,22 @@ def test_the_generator_refuses_an_autoencoder_of_another_latent_space(generators
 
     with pytest.raises(ModelUnavailable, match=r"slot tokens \[39, 48\], which do not hold the latent \[624, 6\]"):
         check_latent_space(generator.denoiser, WiderLatent)
+
+
+def test_the_generator_refuses_a_slot_reader_of_another_latent_space(generators):
+    from service.inference.autoencoder import latent_space_of
+    from service.inference.pipeline import check_slot_reader
+
+    autoencoder = generators[1].autoencoder
+
+    class Reader:  # a slot reader's identity and the latent space its empty slot was encoded in
+        entry = {"name": "sketch-slot-reader", "version": "1.0.0"}
+        latent_space = latent_space_of(autoencoder)
+
+    check_slot_reader(Reader, autoencoder)  # the installed auto-encoder's own space
+    Reader.latent_space = {**Reader.latent_space, "encoder_sha256": "0" * 64, "autoencoder_version": "0.1.0"}
+    with pytest.raises(ModelUnavailable, match="holds the empty slot of pattern-autoencoder 0.1.0, not of the installed"):
+        check_slot_reader(Reader, autoencoder)
 
 
 def test_the_installed_denoiser_reads_its_conditions_once_per_request(generators):

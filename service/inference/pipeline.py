@@ -346,8 +346,10 @@ class PatternGenerator:
         graded_to = body if self.grades_bodies and request.grade and request.body else None
         best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
-        sure = self.sure_slots(request) if self.check_attributes else None
-        filled = None if sure is None else sure[1]  # a draw that leaves one of these empty misses a part of the sketch
+        sure = self.sure_slots(request)  # read once, whatever the attempts
+        empty = None if sure is None else sure[0]
+        # A draw that leaves one of these empty misses a part of the sketch (a check, like the attributes').
+        filled = None if sure is None or not self.check_attributes else sure[1]
         text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
         for attempt in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
@@ -355,7 +357,7 @@ class PatternGenerator:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
             latents = self.sample_latents(feeds if attempt < TEXT_ONLY_FROM_ATTEMPT else text_feeds, request, pending,
-                                          [attempt] * len(pending), attempt_guidance(request.guidance, attempt))
+                                          [attempt] * len(pending), attempt_guidance(request.guidance, attempt), empty)
             for i, latent in zip(pending, latents):
                 drawn = self._valid_pattern(latent, graded_to)
                 if drawn is None:
@@ -376,7 +378,8 @@ class PatternGenerator:
         check_request(request)
         feeds = self.condition_feeds(request)
         indices = list(range(request.num_samples))
-        latents = self.sample_latents(feeds, request, indices, [0] * len(indices), attempt_guidance(request.guidance, 0))
+        latents = self.sample_latents(feeds, request, indices, [0] * len(indices), attempt_guidance(request.guidance, 0),
+                                      self.empty_slots(request))
         return [self.autoencoder.decode_latent(latent) for latent in latents]
 
     def _valid_pattern(self, latent: np.ndarray, body: dict[str, float] | None):
@@ -417,11 +420,12 @@ class PatternGenerator:
         sure = self.sure_slots(request)
         return None if sure is None else sure[0]
 
-    def sample_latents(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float) -> np.ndarray:
+    def sample_latents(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float,
+                       empty: np.ndarray | None = None) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers, from the
-        condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding). The slots the
-        sketch leaves empty (`empty_slots`) are held at the empty slot's latent, whether or not the attempt's feeds
-        keep the sketch."""
+        condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding). `empty` (39,) bool:
+        slots held at the slot reader's empty-slot latent (`empty_slots`: those the sketch leaves empty), whether or
+        not the attempt's feeds keep the sketch."""
         conditional, unconditional = feeds
         n = len(indices)
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
@@ -429,7 +433,6 @@ class PatternGenerator:
         composed = {}
         if self.sketch_led(request, conditional):
             composed = dict(text_only=repeat(without_sketch(feeds)[0]), sketch_guidance=SKETCH_LED_SKETCH_GUIDANCE * guidance)
-        empty = self.empty_slots(request)
         if empty is not None and empty.any():
             empty_x0 = self.slot_reader.empty_latent.reshape(self.denoiser.token_shape) / self.denoiser.latent_scale  # (39, S)
             composed.update(known_x0=np.repeat(empty_x0[None], n, axis=0), known=np.repeat(empty[None], n, axis=0))
