@@ -27,7 +27,9 @@ from model_export.data import config_from_file
 from model_export.reader.data import load_reader_set
 from model_export.reader.model import ReaderConfig, SketchReader
 from service.conditions.attributes import GarmentAttributes, recognition_properties
-from service.inference.sketch_reader import EMPTY_SLOT_BELOW, HEAD_SIZES, IGNORE, NUM_LOGITS, READER_HEADS, reading_from_logits
+from service.inference.sketch_reader import (
+    EMPTY_SLOT_BELOW, HEAD_SIZES, IGNORE, NUM_LOGITS, READER_HEADS, filled_probabilities, reading_from_logits,
+)
 from service.pattern.panel_slots import MIRRORED_SLOTS, NUM_SLOTS
 
 HEAD_INDEX = {head: h for h, head in enumerate(READER_HEADS)}
@@ -118,7 +120,7 @@ def slot_metrics(logits: np.ndarray, slots: np.ndarray) -> dict:
     the panel count right (at p = 0.5), and for the sampler's use (`EMPTY_SLOT_BELOW`): the share of the slots it is
     sure are empty that are, and of drawings where no filled slot is called empty so."""
     filled = logits > 0.0
-    sure_empty = 1.0 / (1.0 + np.exp(-logits)) < EMPTY_SLOT_BELOW
+    sure_empty = filled_probabilities(logits) < EMPTY_SLOT_BELOW
     return {"slot_accuracy": float((filled == slots).mean()), "set_exact": float((filled == slots).all(1).mean()),
             "count_right": float((filled.sum(1) == slots.sum(1)).mean()),
             "sure_empty_share": float(sure_empty[~slots].mean()),

@@ -145,21 +145,29 @@ def reading_from_logits(logits: np.ndarray) -> SketchReading:
     return SketchReading(GarmentAttributes(**fields), confidence)
 
 
-class SketchReaderRuntime:
-    """onnxruntime session of the committed sketch reader: sketches (B, 128, 128) -> readings."""
+class _ReaderSession:
+    """onnxruntime session of one committed reader network (`name`'s manifest entry): sketches -> logits."""
+
+    name = ""
 
     def __init__(self, model_dir, threads: int | None = None):
         import onnxruntime as ort
 
         from .models import model_entry, session_options
 
-        self.entry = model_entry(SKETCH_READER, model_dir)
+        self.entry = model_entry(self.name, model_dir)
         path = Path(model_dir) / self.entry["files"]["reader"]["path"]
         self.session = ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
 
     def logits(self, sketches: np.ndarray) -> np.ndarray:
-        """(B, 128, 128) float32, ink 1 -> (B, NUM_LOGITS)."""
+        """(B, 128, 128) float32, ink 1 -> (B, outputs): the heads' logits, or one per slot."""
         return self.session.run(None, {"sketch": np.asarray(sketches, dtype=np.float32)[:, None]})[0]
+
+
+class SketchReaderRuntime(_ReaderSession):
+    """The committed sketch reader: sketches (B, 128, 128) -> readings."""
+
+    name = SKETCH_READER
 
     def read(self, sketch: np.ndarray) -> SketchReading:
         """One preprocessed sketch (128, 128) -> what it shows."""
@@ -171,25 +179,20 @@ def filled_probabilities(logits: np.ndarray) -> np.ndarray:
     return 1.0 / (1.0 + np.exp(-np.asarray(logits, dtype=np.float64)))
 
 
-class SlotReaderRuntime:
-    """onnxruntime session of the committed slot reader, with the latent of an empty slot in the auto-encoder's
-    latent space it was exported for (the per-value mode of the encoder's codes of empty slots, (39 G, d))."""
+class SlotReaderRuntime(_ReaderSession):
+    """The committed slot reader, with the latent of an empty slot in the auto-encoder's latent space it was exported
+    for (the per-value mode of the encoder's codes of empty slots, (39 G, d))."""
+
+    name = SLOT_READER
 
     def __init__(self, model_dir, threads: int | None = None):
-        import onnxruntime as ort
-
-        from .models import model_entry, session_options
-
-        self.entry = model_entry(SLOT_READER, model_dir)
-        path = Path(model_dir) / self.entry["files"]["reader"]["path"]
-        self.session = ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
+        super().__init__(model_dir, threads)
         self.empty_latent = np.asarray(self.entry["empty_slot_latent"]["codes"], dtype=np.float32)  # (39 G, d)
         self.latent_space = self.entry["latent_space"]
 
     def filled(self, sketch: np.ndarray) -> np.ndarray:
         """One preprocessed sketch (128, 128) -> (39,) the probability that the garment fills each slot."""
-        logits = self.session.run(None, {"sketch": np.asarray(sketch, dtype=np.float32)[None, None]})[0]
-        return filled_probabilities(logits[0])
+        return filled_probabilities(self.logits(sketch[None])[0])
 
     def sure_slots(self, sketch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """One drawing -> ((39,) bool the slots it surely leaves empty, (39,) bool those it surely shows filled)."""
