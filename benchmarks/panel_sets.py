@@ -51,8 +51,8 @@ class TruthReading:
     def key(sketch: np.ndarray) -> str:
         return hashlib.sha1(np.ascontiguousarray(sketch).tobytes()).hexdigest()
 
-    def sure_slots(self, sketch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        filled = self.filled_of[self.key(sketch)]
+    def sure_slots(self, front: np.ndarray, back: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        filled = self.filled_of[self.key(front)]
         return ~filled, filled if self.redraw_missing else np.zeros_like(filled)
 
 

@@ -49,7 +49,8 @@ def cmd_dataset_build(args) -> int:
 def cmd_dataset_reader(args) -> int:
     from model_export.reader.data import build_reader_set
 
-    summary = build_reader_set(args.src, args.out, variants=args.variants, seed=args.seed, limit=args.limit)
+    summary = build_reader_set(args.src, args.out, variants=args.variants, seed=args.seed, limit=args.limit, back=args.back,
+                               clean=args.clean)
     print(f"reader set: {summary['samples']} samples x {summary['variants']} drawings ({summary['validation']} validation), "
           f"{len(summary['skipped'])} skipped, {summary['seconds']:.1f} s = {summary['drawings_per_second']:.1f} drawings/s; into {args.out}")
     return 0
@@ -103,7 +104,7 @@ def cmd_export(args) -> int:
     if args.model == "slot-reader":
         from model_export.reader.export import export_slot_reader
 
-        entry = export_slot_reader(args.ckpt or "runs/slot_reader/ckpt.pt", args.model_dir, version, data=args.data)
+        entry = export_slot_reader(args.ckpt or "runs/slot_reader2/ckpt.pt", args.model_dir, version, data=args.data)
         validation = entry["training"]["validation"]
         print(f"exported {entry['name']} {entry['version']} ({entry['parameters']:,} parameters): parity torch vs onnx "
               f"{entry['parity_max_abs']:.2e}; empty slot from {entry['empty_slot_latent']['patterns']} patterns of "
@@ -212,7 +213,7 @@ def register(commands) -> None:
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")
     p.add_argument("model", choices=["ae", "diffusion", "text", "reader", "slot-reader"])
     p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt, runs/reader/ckpt.pt or "
-                                               "runs/slot_reader/ckpt.pt; reader: several, comma-separated, export as one ensemble)")
+                                               "runs/slot_reader2/ckpt.pt; reader: several, comma-separated, export as one ensemble)")
     p.add_argument("--data", default="../shared/data/garmentcodedata",
                    help="slot-reader: the GarmentCodeData-layout folder whose training patterns give the empty slot's latent")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
@@ -258,6 +259,8 @@ def register(commands) -> None:
     r.add_argument("--variants", type=int, default=4, help="drawings per sample")
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--limit", type=int, default=0)
+    r.add_argument("--clean", type=int, default=0, help="more drawings per sample in clean line art, every seam drawn (the slot reader)")
+    r.add_argument("--back", action="store_true", help="also draw each garment's back in the same style (the two-view slot reader)")
     r.set_defaults(run=cmd_dataset_reader)
 
     from model_export.engine.sample import DEFAULT_SPACE

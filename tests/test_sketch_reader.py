@@ -225,3 +225,50 @@ def test_the_slot_reader_learns_filled_slots_and_exports_with_the_empty_slot_lat
                                  threads=1, model_overrides={"channels": (4, 4, 8, 8, 8), "hidden": 16})
         train(attributes)
         export_slot_reader(tmp_path / "attr" / "ckpt.pt", models, data=src, patterns=8)
+
+
+def test_a_two_view_slot_reader_reads_the_back_and_a_front_alone(small_reader_set, tmp_path):
+    import shutil
+
+    from model_export.reader.data import build_reader_set, load_reader_set
+    from model_export.reader.export import export_slot_reader
+    from model_export.reader.train import TrainConfig, train
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+    from service.inference.models import MODEL_DIR, ModelUnavailable
+    from service.inference.sketch_reader import SlotReaderRuntime
+    from service.pattern.panel_slots import NUM_SLOTS
+
+    src, out, _ = small_reader_set
+    both = tmp_path / "both"
+    summary = build_reader_set(src, both, variants=2, seed=0, back=True, clean=1)
+    data, fronts = load_reader_set(both), load_reader_set(out)
+    # 2 random styles, 1 clean line drawing, 1 laid flat; front and back
+    assert summary["back"] and data["back_sketches"].shape == data["sketches"].shape == (10, 4, 128, 128)
+    assert (data["back_sketches"].reshape(40, -1).max(axis=1) > 0).all()  # every back drawing has ink
+    assert not np.array_equal(data["back_sketches"], data["sketches"])
+    np.testing.assert_array_equal(data["slots"], fronts["slots"])
+    tiny = {"channels": (4, 4, 8, 8, 8), "hidden": 16, "views": 2}
+    with pytest.raises(ValueError, match="--back"):  # front-only sets cannot train it
+        train(TrainConfig(data_dirs=(str(out),), out_dir=str(tmp_path / "no"), batch_size=4, max_steps=1, labels="slots", model_overrides=tiny))
+    with pytest.raises(ValueError, match="views"):  # the attribute reader reads the front only
+        train(TrainConfig(data_dirs=(str(both),), out_dir=str(tmp_path / "no"), batch_size=4, max_steps=1, model_overrides=tiny))
+    cfg = TrainConfig(data_dirs=(str(both),), out_dir=str(tmp_path / "run"), batch_size=4, max_steps=3, eval_interval=3, threads=1,
+                      labels="slots", model_overrides=tiny)
+    result = train(cfg)
+    assert result["step"] == 3 and 0.0 <= result["metrics"]["front_only_set_exact"] <= 1.0
+    try:
+        PatternAutoEncoderRuntime(MODEL_DIR, reference=True)
+    except ModelUnavailable as error:
+        pytest.skip(f"the auto-encoder is not installed: {error}")
+    models = tmp_path / "models"
+    models.mkdir()
+    for path in [MODEL_DIR / "manifest.json", *MODEL_DIR.glob("ae_*")]:
+        shutil.copy(path, models / path.name)
+    entry = export_slot_reader(tmp_path / "run" / "ckpt.pt", models, data=src, patterns=8)
+    assert entry["model_config"]["views"] == 2 and entry["parity_max_abs"] < 1e-4
+    reader = SlotReaderRuntime(models)
+    front, back = data["sketches"][0, 0] / 255.0, data["back_sketches"][0, 0] / 255.0
+    with_back, front_only = reader.filled(front, back), reader.filled(front)
+    assert with_back.shape == front_only.shape == (NUM_SLOTS,)
+    assert not np.allclose(with_back, front_only)  # the back is read
+    np.testing.assert_array_equal(front_only, reader.filled(front, np.zeros_like(front)))  # a missing back reads as blank

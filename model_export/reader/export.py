@@ -33,8 +33,13 @@ def load_reader(path: str | Path) -> tuple[SketchReader, dict]:
     return model.eval(), ckpt
 
 
+def input_views(model: torch.nn.Module) -> int:
+    """How many views (input channels) a reader or an ensemble of readers reads."""
+    return (model.readers[0] if isinstance(model, ReaderEnsemble) else model).cfg.views
+
+
 def export_onnx(model: torch.nn.Module, path: str | Path) -> None:
-    example = torch.rand(2, 1, SKETCH_SIZE, SKETCH_SIZE)
+    example = torch.rand(2, input_views(model), SKETCH_SIZE, SKETCH_SIZE)  # (B, V, 128, 128)
     with torch.no_grad():
         torch.onnx.export(model, (example,), str(path), input_names=["sketch"], output_names=["logits"],
                           dynamic_axes={"sketch": {0: "batch"}, "logits": {0: "batch"}}, opset_version=17, dynamo=False)
@@ -45,11 +50,11 @@ def _same_readings(expected: np.ndarray, got: np.ndarray) -> bool:
 
 
 def reader_parity(model: Callable[[torch.Tensor], torch.Tensor], path: str | Path, drawings: int = 16, seed: int = 0,
-                  same: Callable[[np.ndarray, np.ndarray], bool] = _same_readings) -> tuple[float, bool]:
-    """(max |torch - onnx| of the logits, whether every reading is the same) on random sparse drawings."""
+                  same: Callable[[np.ndarray, np.ndarray], bool] = _same_readings, views: int = 1) -> tuple[float, bool]:
+    """(max |torch - onnx| of the logits, whether every reading is the same) on random sparse drawings of `views` views."""
     import onnxruntime as ort
 
-    sketches = (np.random.default_rng(seed).random((drawings, 1, SKETCH_SIZE, SKETCH_SIZE)) > 0.93).astype(np.float32)
+    sketches = (np.random.default_rng(seed).random((drawings, views, SKETCH_SIZE, SKETCH_SIZE)) > 0.93).astype(np.float32)
     with torch.no_grad():
         expected = model(torch.from_numpy(sketches)).numpy()
     got = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"sketch": sketches})[0]
@@ -187,7 +192,7 @@ def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         raise ValueError(f"{ckpt_path} is not a slot reader (trained with labels: slots)")
     path = Path(model_dir) / SLOT_READER_FILE
     export_onnx(model, path)
-    parity, same = reader_parity(model, path, same=_same_empty_slots)
+    parity, same = reader_parity(model, path, same=_same_empty_slots, views=model.cfg.views)
     if parity > 1e-4 or not same:
         raise RuntimeError(f"the ONNX slot reader disagrees with torch: max |d logits| {parity:.2e}, same empty slots {same}")
     autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: the codes the generator learned

@@ -1,9 +1,10 @@
 """The sketch reader: five strided convolutions over the preprocessed sketch, one linear layer of all heads.
 
-    sketch (B, 1, 128, 128) -> conv stages -> (B, 192, 4, 4) -> flatten -> MLP -> logits (B, outputs)
+    sketch (B, V, 128, 128) -> conv stages -> (B, 192, 4, 4) -> flatten -> MLP -> logits (B, outputs)
 
 The same network reads the garment's attributes (`outputs` = NUM_LOGITS, the heads' classes) or, as the slot
 reader, which of the 39 panel slots the garment fills (`outputs` = NUM_SLOTS, one independent logit each).
+V = `views` is 1 (the front drawing) or 2 (front and back as two channels, the back blank when none was given).
 
 The flattened 4 x 4 map keeps where the ink is (a long skirt fills the square top to bottom, a top is wide),
 which a global pooling would lose. About 47 M multiply-adds per drawing: well under a millisecond on a core.
@@ -26,13 +27,14 @@ class ReaderConfig:
     hidden: int = 256
     dropout: float = 0.2
     outputs: int = NUM_LOGITS
+    views: int = 1  # input channels: the front drawing, or front and back
 
 
 class SketchReader(nn.Module):
     def __init__(self, cfg: ReaderConfig | None = None):
         super().__init__()
         self.cfg = cfg = cfg or ReaderConfig()
-        stages, c_in = [], 1
+        stages, c_in = [], cfg.views
         for k, c_out in enumerate(cfg.channels):
             kernel = 5 if k == 0 else 3
             stages += [nn.Conv2d(c_in, c_out, kernel, stride=2, padding=kernel // 2, bias=False), nn.BatchNorm2d(c_out), nn.GELU()]
@@ -43,7 +45,7 @@ class SketchReader(nn.Module):
                                   nn.Dropout(cfg.dropout), nn.Linear(cfg.hidden, cfg.outputs))
 
     def forward(self, sketch: torch.Tensor) -> torch.Tensor:
-        """sketch (B, 1, 128, 128), ink 1 -> logits (B, outputs): the heads' logits concatenated, or one per slot."""
+        """sketch (B, V, 128, 128), ink 1 -> logits (B, outputs): the heads' logits concatenated, or one per slot."""
         return self.head(self.features(sketch))  # (B, 192, 4, 4) -> (B, NUM_LOGITS)
 
 

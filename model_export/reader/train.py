@@ -8,7 +8,9 @@ Checkpoints are resumable; the run stops at `max_steps` or `max_minutes`.
 
 With `labels: slots` the same network is trained as the slot reader: one logit per panel slot, binary cross-entropy
 on which slots the drawn pattern fills (a mirrored drawing shows the mirrored slots), validated by how often the
-whole set, and the slots it is sure are empty (`EMPTY_SLOT_BELOW`), are right.
+whole set, and the slots it is sure are empty (`EMPTY_SLOT_BELOW`), are right. A two-view reader (`model_overrides:
+{views: 2}`, on reader sets built with `--back`) reads front and back as two channels; its back is left blank in a
+share `back_dropout` of the training drawings, so that a front drawing alone still reads (the API's back is optional).
 """
 
 from __future__ import annotations
@@ -50,6 +52,7 @@ class TrainConfig:
     threads: int = 2
     seed: int = 0
     labels: str = "attributes"  # or "slots": the slot reader
+    back_dropout: float = 0.3  # two-view readers: the share of training drawings shown without their back
     model_overrides: dict | None = None
 
     @classmethod
@@ -80,7 +83,7 @@ def group_weights(labels: np.ndarray) -> np.ndarray:
 
 
 def augment(batch: torch.Tensor, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
-    """(B, 1, H, W) -> (the same drawings mirrored half the time, thickened or thinned, shifted and scaled a little;
+    """(B, V, H, W) -> (the same drawings mirrored half the time (every view: the garment is mirrored), thickened or thinned, shifted and scaled a little;
     which were mirrored (B,) bool)."""
     b = batch.shape[0]
     flip = torch.rand(b, generator=generator) < 0.5
@@ -130,16 +133,16 @@ def slot_metrics(logits: np.ndarray, slots: np.ndarray) -> dict:
 
 @torch.no_grad()
 def model_logits(model: SketchReader, sketches: np.ndarray, batch: int = 256) -> np.ndarray:
-    """(N, 128, 128) uint8 drawings -> (N, outputs) logits, in eval mode."""
+    """(N, V, 128, 128) uint8 drawings (V views) -> (N, outputs) logits, in eval mode."""
     model.eval()
-    logits = np.concatenate([model(torch.from_numpy(sketches[i:i + batch]).float()[:, None] / 255.0).numpy()
+    logits = np.concatenate([model(torch.from_numpy(sketches[i:i + batch]).float() / 255.0).numpy()
                              for i in range(0, len(sketches), batch)])
     model.train()
     return logits
 
 
 def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarray, batch: int = 256) -> dict:
-    """Accuracy per head (where it applies) and of the four coarse properties, on (N, 128, 128) uint8 drawings."""
+    """Accuracy per head (where it applies) and of the four coarse properties, on (N, 1, 128, 128) uint8 drawings."""
     logits = model_logits(model, sketches, batch)
     metrics, start = {}, 0
     for h, (head, size) in enumerate(zip(READER_HEADS, HEAD_SIZES)):
@@ -154,11 +157,15 @@ def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarra
     return metrics
 
 
-def _data(cfg: TrainConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(sketches (N, K, 128, 128), attribute labels (N, heads), filled slots (N, 39), validation (N,))."""
+def _data(cfg: TrainConfig, views: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(sketches (N, K, V, 128, 128): each drawing's front, and back where V = 2; attribute labels (N, heads),
+    filled slots (N, 39), validation (N,))."""
     parts = [load_reader_set(d) for d in cfg.data_dirs]
+    if views == 2 and any("back_sketches" not in p for p in parts):
+        raise ValueError("a two-view reader needs reader sets built with their backs (`sewingldm dataset reader --back`)")
     variants = min(p["sketches"].shape[1] for p in parts)
-    sketches = np.concatenate([p["sketches"][:, :variants] for p in parts])  # (N, K, 128, 128)
+    keys = ("sketches", "back_sketches")[:views]
+    sketches = np.concatenate([np.stack([p[key][:, :variants] for key in keys], axis=2) for p in parts])  # (N, K, V, 128, 128)
     if cfg.labels == "slots" and any("slots" not in p for p in parts):
         raise ValueError("labels: slots needs reader sets built with their slots (`sewingldm dataset reader` again)")
     slots = np.concatenate([p["slots"] for p in parts]) if cfg.labels == "slots" else np.zeros((len(sketches), NUM_SLOTS), bool)
@@ -173,10 +180,12 @@ def train(cfg: TrainConfig) -> dict:
     if cfg.labels not in ("attributes", "slots"):
         raise ValueError(f"labels: attributes or slots, not {cfg.labels!r}")
     reads_slots = cfg.labels == "slots"
-    sketches, labels, slots, validation = _data(cfg)
+    model_cfg = ReaderConfig(**{"outputs": NUM_SLOTS if reads_slots else NUM_LOGITS, **(cfg.model_overrides or {})})
+    if model_cfg.views not in (1, 2) or (model_cfg.views == 2 and not reads_slots):
+        raise ValueError(f"views: 1, or 2 for a slot reader, not {model_cfg.views}")
+    sketches, labels, slots, validation = _data(cfg, model_cfg.views)
     train_idx, val_idx = np.nonzero(~validation)[0], np.nonzero(validation)[0]
     weights = group_weights(labels[train_idx])
-    model_cfg = ReaderConfig(**{"outputs": NUM_SLOTS if reads_slots else NUM_LOGITS, **(cfg.model_overrides or {})})
     model = SketchReader(model_cfg)
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     ckpt_path = out / "ckpt.pt"
@@ -188,7 +197,7 @@ def train(cfg: TrainConfig) -> dict:
         step, elapsed, history = ckpt["step"], ckpt["elapsed"], ckpt["history"]
     rng = np.random.default_rng(cfg.seed + step)
     generator = torch.Generator().manual_seed(cfg.seed + step)
-    val_sketches = sketches[val_idx].reshape(-1, *sketches.shape[2:])  # every variant of the validation samples
+    val_sketches = sketches[val_idx].reshape(-1, *sketches.shape[2:])  # (M K, V, 128, 128): every variant of the validation samples
     val_labels = np.repeat(labels[val_idx], sketches.shape[1], axis=0)
     val_slots = np.repeat(slots[val_idx], sketches.shape[1], axis=0)
     mirrored = torch.from_numpy(MIRRORED_SLOTS)
@@ -206,7 +215,10 @@ def train(cfg: TrainConfig) -> dict:
             group["lr"] = lr
         rows = train_idx[rng.choice(len(train_idx), cfg.batch_size, p=weights)]
         variant = rng.integers(sketches.shape[1], size=cfg.batch_size)
-        batch = torch.from_numpy(sketches[rows, variant]).float()[:, None] / 255.0  # (B, 1, 128, 128)
+        batch = torch.from_numpy(sketches[rows, variant]).float() / 255.0  # (B, V, 128, 128)
+        if model_cfg.views == 2:  # some drawings come without their back
+            no_back = torch.rand(cfg.batch_size, generator=generator) < cfg.back_dropout  # (B,)
+            batch[:, 1] = torch.where(no_back[:, None, None], 0.0, batch[:, 1])
         drawings, flipped = augment(batch, generator)
         if reads_slots:
             filled = torch.from_numpy(slots[rows])  # (B, 39)
@@ -223,8 +235,15 @@ def train(cfg: TrainConfig) -> dict:
         if step % cfg.eval_interval == 0 or step == cfg.max_steps:
             elapsed = (time.perf_counter() - started) / 60.0
             if reads_slots:
-                metrics = slot_metrics(model_logits(model, val_sketches), val_slots)
+                val_logits = model_logits(model, val_sketches)
+                metrics = slot_metrics(val_logits, val_slots)
+                right = ((val_logits > 0.0) == val_slots).all(1).reshape(len(val_idx), -1)  # (M, K): by drawing of a sample
+                metrics["set_exact_by_drawing"] = [round(float(v), 4) for v in right.mean(0)]
                 shown = {"val_set": f"{metrics['set_exact']:.3f}"}
+                if model_cfg.views == 2:  # the same drawings without their backs
+                    front_only = val_sketches.copy()
+                    front_only[:, 1] = 0
+                    metrics["front_only_set_exact"] = slot_metrics(model_logits(model, front_only), val_slots)["set_exact"]
             else:
                 metrics = evaluate_reader(model, val_sketches, val_labels)
                 shown = {"val4": f"{metrics['coarse_all_four']:.3f}"}
@@ -237,5 +256,5 @@ def train(cfg: TrainConfig) -> dict:
     save()
     last = history[-1] if history else {}
     print(f"train reader: step {step}, {elapsed:.1f} min; validation ({len(val_sketches)} drawings): "
-          + ", ".join(f"{k} {v:.3f}" for k, v in last.items() if k not in ("step", "minutes")))
+          + ", ".join(f"{k} {v:.3f}" if isinstance(v, float) else f"{k} {v}" for k, v in last.items() if k not in ("step", "minutes")))
     return {"step": step, "minutes": elapsed, "metrics": last, "stopped": step < cfg.max_steps}

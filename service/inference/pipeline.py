@@ -413,7 +413,7 @@ class PatternGenerator:
         parts and no count of gores or tiers; the drawing shows them (docs/results.md, session 22)."""
         if self.slot_reader is None or request.sketch_front is None:
             return None
-        return self.slot_reader.sure_slots(request.sketch_front)
+        return self.slot_reader.sure_slots(request.sketch_front, request.sketch_back)
 
     def empty_slots(self, request: GenerationRequest) -> np.ndarray | None:
         """(39,) bool: the slots the request's sketch surely leaves empty (`sure_slots`), or None."""

@@ -160,8 +160,10 @@ class _ReaderSession:
         self.session = ort.InferenceSession(str(path), session_options(threads), providers=["CPUExecutionProvider"])
 
     def logits(self, sketches: np.ndarray) -> np.ndarray:
-        """(B, 128, 128) float32, ink 1 -> (B, outputs): the heads' logits, or one per slot."""
-        return self.session.run(None, {"sketch": np.asarray(sketches, dtype=np.float32)[:, None]})[0]
+        """(B, 128, 128) drawings of one view, or (B, V, 128, 128) of V views, float32, ink 1 -> (B, outputs): the
+        heads' logits, or one per slot."""
+        sketches = np.asarray(sketches, dtype=np.float32)
+        return self.session.run(None, {"sketch": sketches[:, None] if sketches.ndim == 3 else sketches})[0]
 
 
 class SketchReaderRuntime(_ReaderSession):
@@ -189,12 +191,15 @@ class SlotReaderRuntime(_ReaderSession):
         super().__init__(model_dir, threads)
         self.empty_latent = np.asarray(self.entry["empty_slot_latent"]["codes"], dtype=np.float32)  # (39 G, d)
         self.latent_space = self.entry["latent_space"]
+        self.views = int(self.entry["model_config"].get("views", 1))  # 2: it reads the back drawing too
 
-    def filled(self, sketch: np.ndarray) -> np.ndarray:
-        """One preprocessed sketch (128, 128) -> (39,) the probability that the garment fills each slot."""
-        return filled_probabilities(self.logits(sketch[None])[0])
+    def filled(self, front: np.ndarray, back: np.ndarray | None = None) -> np.ndarray:
+        """One preprocessed front drawing (128, 128), and its back where the request has one -> (39,) the probability
+        that the garment fills each slot. A two-view reader reads a missing back as blank, as it was trained to."""
+        views = [front] if self.views == 1 else [front, np.zeros_like(front) if back is None else back]
+        return filled_probabilities(self.logits(np.stack(views)[None])[0])  # (1, V, 128, 128) -> (39,)
 
-    def sure_slots(self, sketch: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """One drawing -> ((39,) bool the slots it surely leaves empty, (39,) bool those it surely shows filled)."""
-        filled = self.filled(sketch)
+    def sure_slots(self, front: np.ndarray, back: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """A request's drawings -> ((39,) bool the slots they surely leave empty, (39,) bool those they surely show filled)."""
+        filled = self.filled(front, back)
         return filled < EMPTY_SLOT_BELOW, filled > FILLED_SLOT_ABOVE
