@@ -153,7 +153,7 @@ class FixedSlotReading:
         self.empty_latent, _ = empty_slot_latent(autoencoder, [Skirt()])
         self.empty, self.filled = empty, filled
 
-    def sure_slots(self, sketch):
+    def sure_slots(self, front, back=None):
         return self.empty, self.filled
 
 
