@@ -1,5 +1,6 @@
 """The generation pipeline on the committed models: redraws of the wrong garment, and sketches read into prompts."""
 
+import dataclasses
 import json
 import re
 
@@ -154,6 +155,7 @@ class FixedSlotReading:
         self.empty, self.filled = empty, filled
 
     def sure_slots(self, front, back=None):
+        self.read = (front, back)  # the drawings it was given
         return self.empty, self.filled
 
 
@@ -192,6 +194,9 @@ def test_the_slots_a_sketch_leaves_empty_stay_empty(generators, monkeypatch):
         filled = occupied_slots(draw.specification.pattern.panels)
         assert filled.any() and not filled[upper].any()
     assert checked.empty_slots(GenerationRequest(prompt="a skirt")) is None  # no sketch: nothing is held
+    back = sketch[:, ::-1].copy()
+    checked.empty_slots(dataclasses.replace(request, sketch_back=back))
+    assert checked.slot_reader.read[0] is sketch and checked.slot_reader.read[1] is back  # a two-view reader sees the back
 
 
 def test_a_draw_that_leaves_empty_a_slot_the_sketch_surely_fills_is_redrawn(generators, monkeypatch):
