@@ -9,14 +9,16 @@ One more drawing shows the panels as GarmentCode lays them out flat around the b
 trouser legs hang straight side by side and sleeves stand out from the shoulders, as in fashion flats.
 With `--clean C`, C more drawings as worn are clean line art: every panel outline drawn, as CAD tools and the
 evaluation draw (a random style hides seams in most flats, and a gore that is not drawn cannot be counted: the slot
-reader needs drawings that show them). With `--back`, each drawing is also made of the garment's back in the same style (the same hand draws both
-views, as the API takes them): the slot reader reads both, since a skirt's gores and a garment's back panels are
-half hidden from the front. Each drawing goes through `preprocess_sketch`, as an upload does. The labels are the reader's heads
+reader needs drawings that show them). With `--back`, each drawing is also made of the garment's back in the same
+style (the same hand draws both views, as the API takes them): the slot reader reads both, since a skirt's gores and
+a garment's back panels are half hidden from the front. Each drawing goes through `preprocess_sketch`, as an upload
+does. The labels are the reader's heads
 (`service.inference.sketch_reader.READER_HEADS`) read from the design parameters by `design_attributes`, and
 the panel slots the pattern fills, for the slot reader (`model_export/reader/train.py`, `labels: slots`).
 
-    reader_set.npz   sketches (N, K + C + 1, 128, 128) uint8 (K random styles, C clean, the last one flat-laid), labels (N, heads) int64 (-1: does not apply),
-                     slots (N, 39) bool, validation (N,) bool, ids (N,); with --back also back_sketches (N, K + 1, 128, 128)
+    reader_set.npz   sketches (N, K + C + 1, 128, 128) uint8 (K random styles, C clean, the last one flat-laid),
+                     labels (N, heads) int64 (-1: does not apply), slots (N, 39) bool, validation (N,) bool, ids (N,);
+                     with --back also back_sketches (N, K + C + 1, 128, 128), drawing for drawing
 """
 
 from __future__ import annotations

@@ -53,6 +53,8 @@ class TrainConfig:
     seed: int = 0
     labels: str = "attributes"  # or "slots": the slot reader
     back_dropout: float = 0.3  # two-view readers: the share of training drawings shown without their back
+    balance_bottom_types: bool = False  # batches weighted by the bottom's type too (`group_weights`)
+    init_from: str = ""  # a checkpoint whose weights start a new run (fine-tuning; the optimizer and step start anew)
     model_overrides: dict | None = None
 
     @classmethod
@@ -74,17 +76,19 @@ def reading_properties(logits: np.ndarray) -> tuple:
     return tuple(recognition_properties(reading_from_logits(logits).attributes).values())
 
 
-def group_weights(labels: np.ndarray) -> np.ndarray:
-    """Sampling weights (N,) that give each coarse group (kind, sleeves, hood, bottom) the square root of its share."""
-    groups = [label_properties(row) for row in labels]
+def group_weights(labels: np.ndarray, by_bottom_type: bool = False) -> np.ndarray:
+    """Sampling weights (N,) that give each coarse group (kind, sleeves, hood, bottom) the square root of its share;
+    with `by_bottom_type` the groups are split by the bottom's type too (tiered, paneled, godet skirts: rare, and
+    the panel counts the slot reader gets wrong)."""
+    groups = [label_properties(row) + ((int(row[HEAD_INDEX["bottom"]]),) if by_bottom_type else ()) for row in labels]
     counts = Counter(groups)
     weights = np.array([1.0 / np.sqrt(counts[g]) for g in groups])
     return weights / weights.sum()
 
 
 def augment(batch: torch.Tensor, generator: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
-    """(B, V, H, W) -> (the same drawings mirrored half the time (every view: the garment is mirrored), thickened or thinned, shifted and scaled a little;
-    which were mirrored (B,) bool)."""
+    """(B, V, H, W) -> (the same drawings mirrored half the time (every view at once: the garment is mirrored),
+    thickened or thinned, shifted and scaled a little; which were mirrored (B,) bool)."""
     b = batch.shape[0]
     flip = torch.rand(b, generator=generator) < 0.5
     batch = torch.where(flip[:, None, None, None], batch.flip(-1), batch)
@@ -185,7 +189,7 @@ def train(cfg: TrainConfig) -> dict:
         raise ValueError(f"views: 1, or 2 for a slot reader, not {model_cfg.views}")
     sketches, labels, slots, validation = _data(cfg, model_cfg.views)
     train_idx, val_idx = np.nonzero(~validation)[0], np.nonzero(validation)[0]
-    weights = group_weights(labels[train_idx])
+    weights = group_weights(labels[train_idx], cfg.balance_bottom_types)
     model = SketchReader(model_cfg)
     optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     ckpt_path = out / "ckpt.pt"
@@ -195,6 +199,8 @@ def train(cfg: TrainConfig) -> dict:
         model.load_state_dict(ckpt["model"])
         optimizer.load_state_dict(ckpt["optimizer"])
         step, elapsed, history = ckpt["step"], ckpt["elapsed"], ckpt["history"]
+    elif cfg.init_from:
+        model.load_state_dict(torch.load(cfg.init_from, map_location="cpu", weights_only=False)["model"])
     rng = np.random.default_rng(cfg.seed + step)
     generator = torch.Generator().manual_seed(cfg.seed + step)
     val_sketches = sketches[val_idx].reshape(-1, *sketches.shape[2:])  # (M K, V, 128, 128): every variant of the validation samples
