@@ -256,6 +256,15 @@ def test_a_two_view_slot_reader_reads_the_back_and_a_front_alone(small_reader_se
                       labels="slots", model_overrides=tiny)
     result = train(cfg)
     assert result["step"] == 3 and 0.0 <= result["metrics"]["front_only_set_exact"] <= 1.0
+    # A run started from those weights, with batches balanced by the bottom's type as well, begins where they are.
+    tuned = dataclasses.replace(cfg, out_dir=str(tmp_path / "tuned"), init_from=str(tmp_path / "run" / "ckpt.pt"), max_steps=1,
+                                eval_interval=1, balance_bottom_types=True, learning_rate=0.0, min_learning_rate=0.0)
+    assert train(tuned)["step"] == 1
+    import torch
+    before = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["model"]
+    after = torch.load(tmp_path / "tuned" / "ckpt.pt", weights_only=False)["model"]
+    conv = next(k for k in before if k.endswith("weight") and before[k].dim() == 4)
+    torch.testing.assert_close(after[conv], before[conv])  # a zero rate: the weights it started from, unchanged
     try:
         PatternAutoEncoderRuntime(MODEL_DIR, reference=True)
     except ModelUnavailable as error:
