@@ -192,7 +192,7 @@ def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         raise ValueError(f"{ckpt_path} is not a slot reader (trained with labels: slots)")
     path = Path(model_dir) / SLOT_READER_FILE
     export_onnx(model, path)
-    parity, same = reader_parity(model, path, same=_same_empty_slots, views=model.cfg.views)
+    parity, same = reader_parity(model, path, same=_same_empty_slots, views=input_views(model))
     if parity > 1e-4 or not same:
         raise RuntimeError(f"the ONNX slot reader disagrees with torch: max |d logits| {parity:.2e}, same empty slots {same}")
     autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: the codes the generator learned
