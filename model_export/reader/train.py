@@ -122,13 +122,18 @@ def slot_loss(logits: torch.Tensor, slots: torch.Tensor) -> torch.Tensor:
     return F.binary_cross_entropy_with_logits(logits, slots.float(), reduction="none").sum(-1).mean()
 
 
+def whole_set_right(logits: np.ndarray, slots: np.ndarray) -> np.ndarray:
+    """(N,) bool: the drawings whose every slot is read right at p = 0.5 ((N, 39) logits against (N, 39) filled slots)."""
+    return ((logits > 0.0) == slots).all(1)
+
+
 def slot_metrics(logits: np.ndarray, slots: np.ndarray) -> dict:
     """The slot reader's figures on (N, 39) logits against (N, 39) filled slots: per-slot accuracy, the whole set and
     the panel count right (at p = 0.5), and for the sampler's use (`EMPTY_SLOT_BELOW`): the share of the slots it is
     sure are empty that are, and of drawings where no filled slot is called empty so."""
     filled = logits > 0.0
     sure_empty = filled_probabilities(logits) < EMPTY_SLOT_BELOW
-    return {"slot_accuracy": float((filled == slots).mean()), "set_exact": float((filled == slots).all(1).mean()),
+    return {"slot_accuracy": float((filled == slots).mean()), "set_exact": float(whole_set_right(logits, slots).mean()),
             "count_right": float((filled.sum(1) == slots.sum(1)).mean()),
             "sure_empty_share": float(sure_empty[~slots].mean()),
             "sure_empty_precision": float((~slots[sure_empty]).mean()) if sure_empty.any() else 1.0,
@@ -243,7 +248,7 @@ def train(cfg: TrainConfig) -> dict:
             if reads_slots:
                 val_logits = model_logits(model, val_sketches)
                 metrics = slot_metrics(val_logits, val_slots)
-                right = ((val_logits > 0.0) == val_slots).all(1).reshape(len(val_idx), -1)  # (M, K): by drawing of a sample
+                right = whole_set_right(val_logits, val_slots).reshape(len(val_idx), -1)  # (M, K): by drawing of a sample
                 metrics["set_exact_by_drawing"] = [round(float(v), 4) for v in right.mean(0)]
                 shown = {"val_set": f"{metrics['set_exact']:.3f}"}
                 if model_cfg.views == 2:  # the same drawings without their backs
