@@ -1,16 +1,18 @@
 """Benchmark: what knowing a drawing's panel set is worth to the generator, and how much of it a slot reader gives.
 
     python benchmarks/panel_sets.py [--data ../shared/data/garmentcodedata] [--start 30] [--stop 268]
-        [--conditions text,sketch,body] [--model-dir DIR] [--readings none,reader,truth-empty,truth]
+        [--conditions text,sketch,body] [--model-dir DIR] [--readings none,prompt,reader,prompt+reader,truth-empty,truth]
 
 For the validation samples [start:stop], generates from each sample's own conditions through `PatternGenerator`
 (as `sewingldm evaluate generate` does, one seed) with the slot reading replaced by:
-- none: no slot reader (every slot is the denoiser's to fill or leave);
+- none: no slot reading (every slot is the denoiser's to fill or leave);
+- prompt: the slots the prompt's words fix (`attribute_slots`), no slot reader;
 - reader: the slot reader installed in --model-dir (`sketch-slot-reader`);
+- prompt+reader: both, as the pipeline joins them (`PatternGenerator.sure_slots`);
 - truth-empty: the ground truth's empty slots held empty (a perfect reading of what the drawing leaves out);
 - truth: that, and a draw that leaves one of the ground truth's slots empty redrawn (a perfect reading).
-The truth readings are upper bounds, never served. The empty slot's latent is the reader's, or else computed from
-400 training patterns through the installed auto-encoder (`empty_slot_latent`). Prints one line of Table-2 figures
+The truth readings are upper bounds, never served. The empty slot's latent is the installed auto-encoder's, or where its
+entry has none it is computed from 400 training patterns (`empty_slot_latent`). Prints one line of Table-2 figures
 per reading.
 """
 
@@ -33,14 +35,13 @@ from service.inference.models import MODEL_DIR  # noqa: E402
 from service.inference.pipeline import PatternGenerator  # noqa: E402
 from service.pattern.panel_slots import occupied_slots  # noqa: E402
 
-READINGS = ("none", "reader", "truth-empty", "truth")
+READINGS = ("none", "prompt", "reader", "prompt+reader", "truth-empty", "truth")
 
 
 class TruthReading:
     """The slot reader's interface answered from the ground truth: the drawn sample's own filled slots."""
 
-    def __init__(self, samples, empty_latent: np.ndarray, redraw_missing: bool):
-        self.empty_latent = empty_latent
+    def __init__(self, samples, redraw_missing: bool):
         self.redraw_missing = redraw_missing
         self.filled_of = {}  # the sketch's bytes -> the sample's filled slots (39,)
         for sample in samples:
@@ -75,22 +76,21 @@ def main() -> int:
     samples = validation[args.start:args.stop]
     generator = PatternGenerator(args.model_dir)
     installed = generator.slot_reader
-    if installed is not None:
-        empty_latent = installed.empty_latent
-    else:
-        from model_export.reader.export import empty_slot_latent
+    if generator.empty_latent is None:
+        from model_export.ae.export import empty_slot_latent
 
-        empty_latent, _ = empty_slot_latent(generator.autoencoder, train[:400])
+        generator.empty_latent, _ = empty_slot_latent(generator.autoencoder, train[:400])
     for reading in readings:
-        if reading == "reader" and installed is None:
-            print(f"reader: no slot reader is installed in {args.model_dir}")
+        if "reader" in reading and installed is None:
+            print(f"{reading}: no slot reader is installed in {args.model_dir}")
             continue
-        if reading == "none":
+        generator.prompt_slots = reading.startswith("prompt")
+        if reading in ("none", "prompt"):
             generator.slot_reader = None
-        elif reading == "reader":
+        elif "reader" in reading:
             generator.slot_reader = installed
         else:
-            generator.slot_reader = TruthReading(samples, empty_latent, redraw_missing=reading == "truth")
+            generator.slot_reader = TruthReading(samples, redraw_missing=reading == "truth")
         started = time.perf_counter()
         result = evaluate_generation(generator, samples, conditions, 12, 3.0, diversity_seeds=1)
         print(f"{reading} ({','.join(conditions)}; validation [{args.start}:{args.stop}], {time.perf_counter() - started:.0f} s): "

@@ -101,7 +101,8 @@ def main() -> None:
     mode.add_argument("--bare", action="store_true", help="the denoiser on the sketch alone: no sketch reader, no redraws")
     mode.add_argument("--reader-only", action="store_true", help="score the sketch reader's reading, without generating")
     args = parser.parse_args()
-    generator = PatternGenerator(args.model_dir, threads=args.threads, read_sketches=not args.bare, check_attributes=not args.bare)
+    generator = PatternGenerator(args.model_dir, threads=args.threads, read_sketches=not args.bare, check_attributes=not args.bare,
+                                 prompt_slots=not args.bare)
     if args.reader_only and generator.sketch_reader is None:
         raise SystemExit("--reader-only: no sketch reader is installed")
     cases = []

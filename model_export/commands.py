@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 
 def selected_samples(args) -> list:
@@ -69,7 +70,7 @@ def cmd_evaluate_generate(args) -> int:
         print("--no-grade measures a configuration the service does not serve: it is not recorded in the manifest")
         return 2
     samples = selected_samples(args)
-    generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare,
+    generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare, prompt_slots=not args.bare,
                                  grade_bodies=not (args.bare or args.no_grade))
     result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
     print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}"
@@ -104,12 +105,18 @@ def cmd_export(args) -> int:
     if args.model == "slot-reader":
         from model_export.reader.export import export_slot_reader
 
-        entry = export_slot_reader(args.ckpt or "runs/slot_reader2/ckpt.pt", args.model_dir, version, data=args.data)
+        entry = export_slot_reader(args.ckpt or "runs/slot_reader2/ckpt.pt", args.model_dir, version)
         validation = entry["training"]["validation"]
         print(f"exported {entry['name']} {entry['version']} ({entry['parameters']:,} parameters): parity torch vs onnx "
-              f"{entry['parity_max_abs']:.2e}; empty slot from {entry['empty_slot_latent']['patterns']} patterns of "
-              f"{entry['latent_space']['autoencoder_version']}; validation set exact {validation.get('set_exact', float('nan')):.3f}, "
+              f"{entry['parity_max_abs']:.2e}; validation set exact {validation.get('set_exact', float('nan')):.3f}, "
               f"sure-empty all right {validation.get('sure_empty_all_right', float('nan')):.3f}")
+        return 0
+    if args.model == "empty-slot":
+        from model_export.ae.export import export_empty_slot
+
+        entry = export_empty_slot(args.model_dir, args.data or "../shared/data/garmentcodedata")
+        print(f"recorded the empty slot's latent of {entry['name']} {entry['version']} from "
+              f"{entry['empty_slot_latent']['patterns']} training patterns of {entry['empty_slot_latent']['data']}")
         return 0
     if args.model == "diffusion":
         from model_export.diffusion.export import export_diffusion, split_installed
@@ -132,12 +139,16 @@ def cmd_export(args) -> int:
         print(f"exported {entry['name']} {entry['version']} (conditions {','.join(entry['conditions'])}): "
               f"sampler parity torch vs onnx {entry['parity_max_abs']:.2e}")
         return 0
-    from model_export.ae.export import export_autoencoder, requantize
+    from model_export.ae.export import export_autoencoder, export_empty_slot, requantize
 
     if args.requantize:
         entry = requantize(args.model_dir)
     else:
         entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, version)
+        if Path(args.data).is_dir():  # a new latent space: its empty slot with it
+            entry = export_empty_slot(args.model_dir, args.data)
+        else:
+            print(f"no data at {args.data}: the entry has no empty-slot latent; run sewingldm export empty-slot --data DIR")
     print(f"exported {entry['name']} {entry['version']}: latent {entry['latent_shape']}, files "
           + ", ".join(f"{role} {item['path']} ({item['sha256'][:12]})" for role, item in entry["files"].items()))
     return 0
@@ -165,8 +176,6 @@ def cmd_evaluate(args) -> int:
 
 
 def cmd_engine(args) -> int:
-    from pathlib import Path
-
     from tqdm import tqdm
 
     from model_export.engine import fidelity, sample
@@ -211,11 +220,12 @@ def register(commands) -> None:
     p.set_defaults(run=cmd_train)
 
     p = commands.add_parser("export", help="export a trained checkpoint to ONNX under service/models/")
-    p.add_argument("model", choices=["ae", "diffusion", "text", "reader", "slot-reader"])
+    p.add_argument("model", choices=["ae", "diffusion", "text", "reader", "slot-reader", "empty-slot"],
+                   help="empty-slot: no checkpoint; records the installed auto-encoder's empty-slot latent in its entry")
     p.add_argument("--ckpt", default="", help="the checkpoint (default runs/ae/ckpt.pt, runs/dit_cond/ckpt.pt, runs/reader/ckpt.pt or "
                                                "runs/slot_reader2/ckpt.pt; reader: several, comma-separated, export as one ensemble)")
     p.add_argument("--data", default="../shared/data/garmentcodedata",
-                   help="slot-reader: the GarmentCodeData-layout folder whose training patterns give the empty slot's latent")
+                   help="empty-slot: the GarmentCodeData-layout folder whose training patterns give the empty slot's latent")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default=None, help="the exported version (default 1.0.0; --split-installed: the installed one)")
     p.add_argument("--requantize", action="store_true",

@@ -25,4 +25,4 @@ done
 for pid in "${pids[@]}"; do wait "$pid"; done  # each by its id, so that set -e stops the script when either build fails
 .venv/bin/sewingldm train reader --config model_export/configs/slot_reader.yaml >> runs/slot_reader2.log 2>&1
 bash scripts/candidate_models.sh runs/models_slots
-.venv/bin/sewingldm export slot-reader --ckpt runs/slot_reader2/ckpt.pt --model-dir runs/models_slots --version 2.0.0 --data "$SRC"
+.venv/bin/sewingldm export slot-reader --ckpt runs/slot_reader2/ckpt.pt --model-dir runs/models_slots --version 2.0.0

@@ -291,3 +291,65 @@ def test_decoded_tops_are_read_symmetric_within_the_decoders_error_and_exact_one
     one_sleeve = next(s for s in find_samples(GARMENTCODEDATA)
                       if (d := design_attributes(s.load_design())).asymmetric and (d.sleeve_length == "sleeveless") != (d.left_sleeve_length == "sleeveless"))
     assert pattern_attributes(one_sleeve.load_pattern(), decoded=True).asymmetric is True
+
+
+# ---------------------------------------------------------------------------------------------------------
+# The panel slots a description fixes
+# ---------------------------------------------------------------------------------------------------------
+
+
+def _slots(*names: str) -> list[int]:
+    from service.pattern.panel_slots import SLOT_OF_NAME
+
+    return [SLOT_OF_NAME[n] for n in names]
+
+
+def test_the_slots_a_description_fixes():
+    from service.conditions.attributes import attribute_slots
+    from service.pattern.panel_slots import FIRST_BOTTOM_SLOT, NUM_SLOTS
+
+    empty, filled = attribute_slots(GarmentAttributes())
+    assert not empty.any() and not filled.any()  # nothing stated, nothing fixed
+    empty, filled = attribute_slots(GarmentAttributes(kind="top", bottom="none", sleeve_length="sleeveless", hood=True, collar="hood"))
+    assert empty[_slots("right_sleeve_f", "right_sleeve_b", "sl_right_cuff_f", "sl_right_cuff_skirt_b")].all()
+    assert not empty[_slots("left_sleeve_f")].any()  # the left side was not stated
+    assert empty[FIRST_BOTTOM_SLOT:].all() and empty[_slots("right_collar_front", "left_collar_back")].all()
+    assert filled[_slots("right_hood", "left_hood", "right_ftorso", "left_btorso")].all()
+    # Banded cuffs: the bands and their sleeves filled, the flares empty.
+    empty, filled = attribute_slots(GarmentAttributes(sleeve_cuffs="band", top="shirt"))
+    assert filled[_slots("sl_right_cuff_f", "sl_right_cuff_b", "right_sleeve_f")].all()
+    assert empty[_slots("sl_right_cuff_skirt_f", "sl_right_cuff_skirt_b")].all()
+    # A pencil skirt: no top; its front and back, and none of the gores, tiers or godets.
+    empty, filled = attribute_slots(GarmentAttributes(kind="skirt", bottom="pencil skirt"))
+    assert filled.sum() == 2 and filled[FIRST_BOTTOM_SLOT:FIRST_BOTTOM_SLOT + 2].all()
+    assert empty.sum() == NUM_SLOTS - 2 - 2  # all but those two and the waistband, which goes with any bottom
+    # Tiers: at least one below the skirt's top piece, and how many more is the drawing's to say.
+    empty, filled = attribute_slots(GarmentAttributes(bottom="multi-level skirt"))
+    assert filled[FIRST_BOTTOM_SLOT:FIRST_BOTTOM_SLOT + 4].all() and not filled[FIRST_BOTTOM_SLOT + 4:].any()
+    assert not empty[FIRST_BOTTOM_SLOT + 4:FIRST_BOTTOM_SLOT + 12].any() and empty[FIRST_BOTTOM_SLOT + 12:].all()
+    # Pants with band cuffs; a strapless top has no sleeves, collar or hood whatever else is said.
+    empty, filled = attribute_slots(GarmentAttributes(bottom="pants", pant_cuffs="band"))
+    assert filled[_slots("pant_f_l", "pant_b_r", "pant_l_cuff_f", "pant_r_cuff_b")].all()
+    assert empty[_slots("pant_l_cuff_skirt_f", "pant_r_cuff_skirt_b")].all()
+    empty, filled = attribute_slots(GarmentAttributes(top="fitted shirt", strapless=True, sleeve_length="long", collar="lapel"))
+    assert empty[_slots("right_sleeve_f", "right_collar_front", "right_hood")].all() and not (empty & filled).any()
+
+
+@needs_shared_data
+def test_no_real_garment_fills_a_slot_its_description_or_captions_leave_empty():
+    """On every GarmentCodeData sample: what its whole design and four of its captions fix holds for its pattern."""
+    from model_export.dataset import sample_rng
+    from service.conditions.attributes import attribute_slots
+    from service.conditions.captions import caption_variants, prompt_attributes
+    from service.pattern.panel_slots import occupied_slots
+
+    fixed = []
+    for sample in find_samples(GARMENTCODEDATA):
+        truth = occupied_slots(sample.load_pattern().pattern.panels)
+        design = design_attributes(sample.load_design())
+        captions = caption_variants(design, int(sample_rng(sample.sample_id, 0, "slots").integers(2**31)), 4)
+        for attributes in [design] + [prompt_attributes(c) for c in captions]:
+            empty, filled = attribute_slots(attributes)
+            assert not (empty & truth).any() and not (filled & ~truth).any(), (sample.sample_id, attributes.known())
+            fixed.append((empty | filled).mean())
+    assert np.mean(fixed) > 0.5  # the rules fix most slots, not none

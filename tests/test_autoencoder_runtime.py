@@ -61,3 +61,32 @@ def test_reconstruct_writes_only_valid_patterns_and_counts_the_rest(tmp_path, ca
     assert code == (0 if len(written) == 12 else 1)
     for path in written:
         assert validate_specification(load_specification(path)) == []
+
+
+def test_the_installed_autoencoder_records_the_latent_of_an_empty_slot(runtime):
+    """What a sampler holds a slot read as empty at (`sewingldm export empty-slot`): one code per value on the grid."""
+    assert runtime.empty_slot_latent is not None, "run sewingldm export empty-slot"
+    assert runtime.empty_slot_latent.shape == runtime.latent_shape
+    np.testing.assert_array_equal(runtime.empty_slot_latent, runtime.quantize(runtime.empty_slot_latent))
+
+
+@needs_shared_data
+def test_the_empty_slot_export_writes_the_mode_of_the_empty_slots_codes_into_the_entry(tmp_path):
+    import shutil
+
+    pytest.importorskip("torch")
+    from model_export.ae.export import empty_slot_latent, export_empty_slot
+    from model_export.data import find_samples, split_samples
+
+    models = tmp_path / "models"
+    models.mkdir()
+    for path in [MODEL_DIR / "manifest.json", *MODEL_DIR.glob("ae_*")]:
+        shutil.copy(path, models / path.name)
+    entry = export_empty_slot(models, GARMENTCODEDATA, patterns=6)
+    assert entry["empty_slot_latent"]["patterns"] == 6
+    written = PatternAutoEncoderRuntime(models).empty_slot_latent
+    train, _ = split_samples(find_samples(GARMENTCODEDATA))
+    expected, _ = empty_slot_latent(PatternAutoEncoderRuntime(models, reference=True), train[:6])
+    np.testing.assert_array_equal(written, expected)
+    installed = read_manifest()["models"]["pattern-autoencoder"]
+    assert {k: v for k, v in entry.items() if k != "empty_slot_latent"} == {k: v for k, v in installed.items() if k != "empty_slot_latent"}

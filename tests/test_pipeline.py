@@ -18,7 +18,7 @@ from service.pattern.spec import parse_specification, specification_to_dict
 @pytest.fixture(scope="module")
 def generators():
     try:
-        return PatternGenerator(threads=1), PatternGenerator(threads=1, read_sketches=False, check_attributes=False)
+        return PatternGenerator(threads=1), PatternGenerator(threads=1, read_sketches=False, check_attributes=False, prompt_slots=False)
     except ModelUnavailable as error:
         pytest.skip(f"the generator is not installed: {error}")
 
@@ -138,20 +138,24 @@ def test_known_slot_tokens_are_held_at_their_value_and_the_rest_sampled_around_t
     np.testing.assert_array_equal(nothing, plain)
 
 
+def skirt_empty_slot(autoencoder) -> np.ndarray:
+    """The installed auto-encoder's empty slot as a test can make it: the code of each upper slot over one skirt, whose
+    upper slots are all empty (`empty_slot_latent`)."""
+    from model_export.ae.export import empty_slot_latent
+    from conftest import make_skirt_document
+
+    class Skirt:
+        @staticmethod
+        def load_pattern():
+            return parse_specification(make_skirt_document())
+
+    return empty_slot_latent(autoencoder, [Skirt()])[0]
+
+
 class FixedSlotReading:
-    """A slot reader whose reading the test fixes, with the installed auto-encoder's empty slot: the skirt's code of
-    each upper slot (`empty_slot_latent` over one skirt, whose upper slots are all empty)."""
+    """A slot reader whose reading the test fixes."""
 
-    def __init__(self, autoencoder, empty, filled):
-        from model_export.reader.export import empty_slot_latent
-        from conftest import make_skirt_document
-
-        class Skirt:
-            @staticmethod
-            def load_pattern():
-                return parse_specification(make_skirt_document())
-
-        self.empty_latent, _ = empty_slot_latent(autoencoder, [Skirt()])
+    def __init__(self, empty, filled):
         self.empty, self.filled = empty, filled
 
     def sure_slots(self, front, back=None):
@@ -174,7 +178,9 @@ def test_the_slots_a_sketch_leaves_empty_stay_empty(generators, monkeypatch):
     request = GenerationRequest(prompt="a maxi dress with long sleeves", sketch_front=sketch, seed=0, steps=6)
     free = [d for d in checked.first_draws(request) if d.specification is not None]
     assert free and occupied_slots(free[0].specification.pattern.panels)[upper].any()  # the prompt's bodice, unheld
-    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(checked.autoencoder, upper, np.zeros(39, dtype=bool)))
+    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(upper, np.zeros(39, dtype=bool)))
+    monkeypatch.setattr(checked, "prompt_slots", False)  # the prompt's words fix slots too: here the sketch alone
+    monkeypatch.setattr(checked, "empty_latent", skirt_empty_slot(checked.autoencoder))
     np.testing.assert_array_equal(checked.empty_slots(request), upper)
     held = []  # the slots each attempt of generate() holds empty
     original = checked.sample_latents
@@ -187,7 +193,9 @@ def test_the_slots_a_sketch_leaves_empty_stay_empty(generators, monkeypatch):
     spec = checked.generate(request)[0]
     assert held and all(np.array_equal(e, upper) for e in held) and not occupied_slots(spec.pattern.panels)[upper].any()
     monkeypatch.undo()
-    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(checked.autoencoder, upper, np.zeros(39, dtype=bool)))
+    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(upper, np.zeros(39, dtype=bool)))
+    monkeypatch.setattr(checked, "prompt_slots", False)
+    monkeypatch.setattr(checked, "empty_latent", skirt_empty_slot(checked.autoencoder))
     draws = [d for d in checked.first_draws(request) if d.specification is not None]
     assert draws  # the prompt asks for a bodice the sketch shows empty: the sketch's empty slots win, the skirt stays
     for draw in draws:
@@ -287,20 +295,31 @@ def test_the_generator_refuses_an_autoencoder_of_another_latent_space(generators
         check_latent_space(generator.denoiser, WiderLatent)
 
 
-def test_the_generator_refuses_a_slot_reader_of_another_latent_space(generators):
-    from service.inference.autoencoder import latent_space_of
-    from service.inference.pipeline import check_slot_reader
+def test_the_slots_a_prompt_fixes_are_held_and_win_over_the_sketchs(generators, monkeypatch):
+    from service.pattern.panel_slots import FIRST_BOTTOM_SLOT, SLOT_OF_NAME, occupied_slots
 
-    autoencoder = generators[1].autoencoder
-
-    class Reader:  # a slot reader's identity and the latent space its empty slot was encoded in
-        entry = {"name": "sketch-slot-reader", "version": "1.0.0"}
-        latent_space = latent_space_of(autoencoder)
-
-    check_slot_reader(Reader, autoencoder)  # the installed auto-encoder's own space
-    Reader.latent_space = {**Reader.latent_space, "encoder_sha256": "0" * 64, "autoencoder_version": "0.1.0"}
-    with pytest.raises(ModelUnavailable, match="holds the empty slot of pattern-autoencoder 0.1.0, not of the installed"):
-        check_slot_reader(Reader, autoencoder)
+    checked, bare = generators
+    if checked.empty_latent is None:
+        pytest.skip("the installed auto-encoder records no empty slot (sewingldm export empty-slot)")
+    sleeves = [SLOT_OF_NAME[n] for n in ("right_sleeve_f", "right_sleeve_b", "left_sleeve_f", "left_sleeve_b")]
+    hood = [SLOT_OF_NAME[n] for n in ("left_hood", "right_hood")]
+    request = GenerationRequest(prompt="a sleeveless top with a hood", seed=0, steps=6)
+    empty, filled = checked.sure_slots(request)
+    assert empty[sleeves].all() and empty[FIRST_BOTTOM_SLOT:].all() and filled[hood].all()
+    assert bare.sure_slots(request) is None  # the bare model holds nothing
+    for spec in checked.generate(dataclasses.replace(request, num_samples=2)):
+        drawn = occupied_slots(spec.pattern.panels)
+        assert not drawn[sleeves].any() and not drawn[FIRST_BOTTOM_SLOT:].any()
+    # A sketch read as showing sleeves and a skirt but no hood: the prompt's words win where the two disagree.
+    read_empty, read_filled = np.zeros(39, dtype=bool), np.zeros(39, dtype=bool)
+    read_empty[hood] = True
+    read_filled[sleeves] = read_filled[FIRST_BOTTOM_SLOT] = True
+    read_empty[SLOT_OF_NAME["wb_front"]] = True  # the prompt says nothing of a waistband: the drawing's reading stands
+    monkeypatch.setattr(checked, "slot_reader", FixedSlotReading(read_empty, read_filled))
+    sketched = dataclasses.replace(request, sketch_front=np.zeros((128, 128), dtype=np.float32))
+    empty, filled = checked.sure_slots(sketched)
+    assert empty[sleeves].all() and not filled[sleeves].any() and filled[hood].all() and not empty[hood].any()
+    assert empty[FIRST_BOTTOM_SLOT:].all() and empty[SLOT_OF_NAME["wb_front"]] and not (empty & filled).any()
 
 
 def test_the_installed_denoiser_reads_its_conditions_once_per_request(generators):

@@ -176,30 +176,10 @@ def test_reader_training_resumes_and_exports_an_onnx_reader_that_matches_torch(s
         export_reader([tmp_path / "run" / "ckpt.pt"], tmp_path / "models", keep_installed=True)
 
 
-def autoencoder_model_dir(tmp_path):
-    """A model folder holding the installed auto-encoder and manifest (a slot reader's export needs the latent space
-    it reads into), and that auto-encoder's float runtime; skips where none is installed."""
-    import shutil
-
-    from service.inference.autoencoder import PatternAutoEncoderRuntime
-    from service.inference.models import MODEL_DIR, ModelUnavailable
-
-    try:
-        installed = PatternAutoEncoderRuntime(MODEL_DIR, reference=True)
-    except ModelUnavailable as error:
-        pytest.skip(f"the auto-encoder is not installed: {error}")
-    models = tmp_path / "models"
-    models.mkdir()
-    for path in [MODEL_DIR / "manifest.json", *MODEL_DIR.glob("ae_*")]:
-        shutil.copy(path, models / path.name)
-    return models, installed
-
-
-def test_the_slot_reader_learns_filled_slots_and_exports_with_the_empty_slot_latent(small_reader_set, tmp_path):
+def test_the_slot_reader_learns_filled_slots_and_exports(small_reader_set, tmp_path):
     from model_export.data import find_samples
     from model_export.reader.export import export_slot_reader
     from model_export.reader.train import TrainConfig, slot_metrics, train
-    from service.inference.autoencoder import latent_space_of
     from service.inference.sketch_reader import SLOT_READER, SlotReaderRuntime
     from service.pattern.panel_slots import NUM_SLOTS, occupied_slots
     from model_export.reader.data import load_reader_set
@@ -220,20 +200,18 @@ def test_the_slot_reader_learns_filled_slots_and_exports_with_the_empty_slot_lat
                       labels="slots", model_overrides={"channels": (4, 4, 8, 8, 8), "hidden": 16})
     result = train(cfg)
     assert result["step"] == 3 and 0.0 <= result["metrics"]["set_exact"] <= 1.0
-    models, installed = autoencoder_model_dir(tmp_path)
-    entry = export_slot_reader(tmp_path / "run" / "ckpt.pt", models, data=src, patterns=8)
+    models = tmp_path / "models"
+    models.mkdir()
+    entry = export_slot_reader(tmp_path / "run" / "ckpt.pt", models)
     assert entry["name"] == SLOT_READER and entry["parity_max_abs"] < 1e-4
-    assert entry["latent_space"] == latent_space_of(installed)
     reader = SlotReaderRuntime(models)
-    assert reader.empty_latent.shape == tuple(installed.latent_shape)
-    np.testing.assert_array_equal(reader.empty_latent, installed.quantize(reader.empty_latent))  # on the code grid
     filled = reader.filled((np.random.default_rng(0).random((128, 128)) > 0.9).astype(np.float32))
     assert filled.shape == (NUM_SLOTS,) and ((filled > 0) & (filled < 1)).all()
     with pytest.raises(ValueError, match="not a slot reader"):  # an attribute reader's checkpoint
         attributes = TrainConfig(data_dirs=(str(out),), out_dir=str(tmp_path / "attr"), batch_size=4, max_steps=1, eval_interval=1,
                                  threads=1, model_overrides={"channels": (4, 4, 8, 8, 8), "hidden": 16})
         train(attributes)
-        export_slot_reader(tmp_path / "attr" / "ckpt.pt", models, data=src, patterns=8)
+        export_slot_reader(tmp_path / "attr" / "ckpt.pt", models)
 
 
 def test_a_two_view_slot_reader_reads_the_back_and_a_front_alone(small_reader_set, tmp_path):
@@ -270,8 +248,9 @@ def test_a_two_view_slot_reader_reads_the_back_and_a_front_alone(small_reader_se
     after = torch.load(tmp_path / "tuned" / "ckpt.pt", weights_only=False)["model"]
     conv = next(k for k in before if k.endswith("weight") and before[k].dim() == 4)
     torch.testing.assert_close(after[conv], before[conv])  # a zero rate: the weights it started from, unchanged
-    models, _ = autoencoder_model_dir(tmp_path)
-    entry = export_slot_reader(tmp_path / "run" / "ckpt.pt", models, data=src, patterns=8)
+    models = tmp_path / "models"
+    models.mkdir()
+    entry = export_slot_reader(tmp_path / "run" / "ckpt.pt", models)
     assert entry["model_config"]["views"] == 2 and entry["parity_max_abs"] < 1e-4
     reader = SlotReaderRuntime(models)
     front, back = data["sketches"][0, 0] / 255.0, data["back_sketches"][0, 0] / 255.0

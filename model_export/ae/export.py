@@ -219,6 +219,50 @@ def load_onnx_weights(module: torch.nn.Module, onnx_path: str | Path, prefix: st
     module.load_state_dict({name: torch.from_numpy(np.array(value, dtype=np.float32)) for name, value in state.items()})
 
 
+def empty_slot_latent(autoencoder, samples: list) -> tuple[np.ndarray, int]:
+    """The latent of an empty slot in an auto-encoder's latent space, (39 G, d): per value, the commonest code among the slot's groups in the float
+    encoder's codes of these patterns where the slot is empty (an empty slot's codes vary a little with the rest of
+    the garment: mean spread 0.01 of a level on 300 training patterns of 1.2.0). Returns it and the patterns used."""
+    from service.pattern.panel_slots import occupied_slots
+
+    codes, filled = [], []
+    for sample in samples:
+        spec = sample.load_pattern()
+        codes.append(autoencoder.encode_latent(spec).reshape(NUM_SLOTS, -1))  # (39, G d)
+        filled.append(occupied_slots(spec.pattern.panels))
+    codes, filled = np.stack(codes), np.stack(filled)  # (N, 39, G d), (N, 39)
+    empty = np.zeros(codes.shape[1:], dtype=np.float32)
+    for slot in range(NUM_SLOTS):
+        rows = codes[~filled[:, slot], slot]  # (M, G d)
+        if not len(rows):
+            continue  # a slot every pattern fills stays at 0, the middle code
+        for j in range(rows.shape[1]):
+            values, counts = np.unique(rows[:, j], return_counts=True)
+            empty[slot, j] = values[counts.argmax()]
+    return empty.reshape(autoencoder.latent_shape), len(samples)
+
+
+def export_empty_slot(model_dir: str | Path = MODEL_DIR, data: str | Path = "../shared/data/garmentcodedata", patterns: int = 400) -> dict:
+    """Record the installed auto-encoder's empty-slot latent (`empty_slot_latent` over the first `patterns` training
+    patterns of `data`, through the float encoder: the codes the generator learned) in its manifest entry, where
+    the sampler reads it to hold a slot empty. Returns the entry. An export of the auto-encoder writes a new entry
+    without it: run this again after one."""
+    from model_export.data import find_samples, split_samples
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+
+    autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)
+    train, _ = split_samples(find_samples(data))
+    if not train:
+        raise ValueError(f"no training patterns in {data}")
+    empty, used = empty_slot_latent(autoencoder, train[:patterns])
+    manifest = read_manifest(model_dir)
+    entry = manifest["models"][AUTOENCODER]
+    entry["empty_slot_latent"] = {"patterns": used, "data": str(data), "exported": datetime.date.today().isoformat(),
+                                  "codes": empty.reshape(-1).tolist()}
+    write_manifest(manifest, model_dir)
+    return entry
+
+
 def installed_autoencoder(model_dir: str | Path = MODEL_DIR) -> tuple[PatternAutoEncoder, FeatureStatistics]:
     """The installed auto-encoder as a torch model (from its float ONNX files) with its statistics."""
     entry = read_manifest(model_dir)["models"][AUTOENCODER]

@@ -151,40 +151,14 @@ def export_reader(ckpt_paths: list[str | Path], model_dir: str | Path = MODEL_DI
     return entry
 
 
-def empty_slot_latent(autoencoder, samples: list) -> tuple[np.ndarray, int]:
-    """The latent of an empty slot, (39 G, d): per value, the commonest code among the slot's groups in the float
-    encoder's codes of these patterns where the slot is empty (an empty slot's codes vary a little with the rest of
-    the garment: mean spread 0.01 of a level on 300 training patterns of 1.2.0). Returns it and the patterns used."""
-    from service.pattern.panel_slots import NUM_SLOTS, occupied_slots
-
-    codes, filled = [], []
-    for sample in samples:
-        spec = sample.load_pattern()
-        codes.append(autoencoder.encode_latent(spec).reshape(NUM_SLOTS, -1))  # (39, G d)
-        filled.append(occupied_slots(spec.pattern.panels))
-    codes, filled = np.stack(codes), np.stack(filled)  # (N, 39, G d), (N, 39)
-    empty = np.zeros(codes.shape[1:], dtype=np.float32)
-    for slot in range(NUM_SLOTS):
-        rows = codes[~filled[:, slot], slot]  # (M, G d)
-        if not len(rows):
-            continue  # a slot every pattern fills stays at 0, the middle code
-        for j in range(rows.shape[1]):
-            values, counts = np.unique(rows[:, j], return_counts=True)
-            empty[slot, j] = values[counts.argmax()]
-    return empty.reshape(autoencoder.latent_shape), len(samples)
-
-
 def _same_empty_slots(expected: np.ndarray, got: np.ndarray) -> bool:
     return bool(np.array_equal(filled_probabilities(expected) < EMPTY_SLOT_BELOW, filled_probabilities(got) < EMPTY_SLOT_BELOW))
 
 
-def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0", data: str | Path | None = None,
-                       patterns: int = 400) -> dict:
-    """The slot reader (a reader checkpoint trained with `labels: slots`) as ONNX, with its manifest entry: the
-    latent of an empty slot in the installed auto-encoder's latent space, from the first `patterns` training
-    patterns of `data` (a GarmentCodeData-layout folder), and that space's id."""
-    from model_export.data import find_samples, split_samples
-    from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
+def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR, version: str = "1.0.0") -> dict:
+    """The slot reader (a reader checkpoint trained with `labels: slots`) as ONNX, with its manifest entry. It reads
+    panel slots, which no latent space names: the latent an empty slot is held at is the auto-encoder's
+    (`sewingldm export empty-slot`)."""
     from service.pattern.panel_slots import NUM_SLOTS
 
     model, ckpt = load_reader(ckpt_path)
@@ -195,9 +169,6 @@ def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
     parity, same = reader_parity(model, path, same=_same_empty_slots, views=input_views(model))
     if parity > 1e-4 or not same:
         raise RuntimeError(f"the ONNX slot reader disagrees with torch: max |d logits| {parity:.2e}, same empty slots {same}")
-    autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: the codes the generator learned
-    train, _ = split_samples(find_samples(data or "../shared/data/garmentcodedata"))
-    empty, used = empty_slot_latent(autoencoder, train[:patterns])
     last = ckpt["history"][-1] if ckpt["history"] else {}
     entry = {
         "name": SLOT_READER,
@@ -212,8 +183,6 @@ def export_slot_reader(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
                      "data_dirs": list(ckpt["train_config"]["data_dirs"]), "batch_size": ckpt["train_config"]["batch_size"],
                      "learning_rate": ckpt["train_config"]["learning_rate"], "validation": last},
         "parity_max_abs": parity,
-        "latent_space": latent_space_of(autoencoder),
-        "empty_slot_latent": {"patterns": used, "codes": empty.tolist()},
     }
     set_model_entry(SLOT_READER, entry, model_dir)
     return entry

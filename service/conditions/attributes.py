@@ -825,3 +825,96 @@ def recognition_properties(a: GarmentAttributes) -> dict[str, Any]:
         bottom = "skirt"
     return {"kind": a.kind, "sleeves": bool(found.get("sleeves", False)), "hood": bool(found.get("hood", False)),
             "bottom": None if bottom == NONE else bottom}
+
+
+# ---------------------------------------------------------------------------------------------------------
+# The panel slots a description fixes
+# ---------------------------------------------------------------------------------------------------------
+
+_FAMILY_OF_BOTTOM = {"pants": panel_slots.PANTS, "straight skirt": panel_slots.SKIRT, "pencil skirt": panel_slots.SKIRT,
+                     "circle skirt": panel_slots.SKIRT, "asymmetric circle skirt": panel_slots.SKIRT,
+                     "godet skirt": panel_slots.GODET, "multi-level skirt": panel_slots.LEVELS,
+                     "paneled skirt": panel_slots.MANY_PANELS}
+# The bottom slots every garment of a family fills, from the smallest count of GarmentCode's design space: two
+# legs of two panels, a skirt's front and back, and besides them one tier (num_levels >= 1), two godets a side
+# (num_inserts >= 4) or four gores (n_panels >= 4).
+_LEAST_BOTTOM_PANELS = {panel_slots.PANTS: 4, panel_slots.SKIRT: 2, panel_slots.LEVELS: 4, panel_slots.GODET: 6,
+                        panel_slots.MANY_PANELS: 4}
+_SIDE_SLOTS = {  # per side of the top: (sleeve panels, band cuff panels, flared cuff panels)
+    "right": (("right_sleeve_f", "right_sleeve_b"), ("sl_right_cuff_f", "sl_right_cuff_b"),
+              ("sl_right_cuff_skirt_f", "sl_right_cuff_skirt_b")),
+    "left": (("left_sleeve_f", "left_sleeve_b"), ("sl_left_cuff_f", "sl_left_cuff_b"),
+             ("sl_left_cuff_skirt_f", "sl_left_cuff_skirt_b")),
+}
+_PANT_CUFF_SLOTS = (("pant_l_cuff_f", "pant_l_cuff_b", "pant_r_cuff_f", "pant_r_cuff_b"),  # band
+                    ("pant_l_cuff_skirt_f", "pant_l_cuff_skirt_b", "pant_r_cuff_skirt_f", "pant_r_cuff_skirt_b"))  # flare
+_COLLAR_SLOTS = ("left_collar_back", "left_collar_front", "right_collar_front", "right_collar_back")
+_HOOD_SLOTS = ("left_hood", "right_hood")
+_TOP_SLOTS = tuple(n for n in panel_slots.UPPER_SLOTS if not n.startswith("wb_"))  # the waistband goes with any garment
+_TORSO_SLOTS = ("right_ftorso", "right_btorso", "left_ftorso", "left_btorso")
+
+
+def _cuff_parts(cuffs: str) -> tuple[bool, bool]:
+    """(a band, a flare) of GarmentCode's cuff: CuffBand, CuffSkirt or CuffBandSkirt."""
+    return cuffs in ("band", "band and flare"), cuffs in ("flared", "band and flare")
+
+
+def attribute_slots(a: GarmentAttributes) -> tuple[np.ndarray, np.ndarray]:
+    """((39,) bool the panel slots a garment so described leaves empty, (39,) bool those it fills), from the
+    fields it states only: a prompt that says "sleeveless" leaves the sleeves and their cuffs empty, one that says
+    "a pencil skirt" fills its front and back and leaves every gore, tier and godet empty, one that says "banded
+    cuffs" fills the cuff bands and leaves the flares empty. Unknown fields fix nothing: a caption that leaves out
+    the cuffs says nothing of them. Counts no word states (how many tiers, godets or gores past the least the
+    design space allows) are left to the drawing. A slot is never both."""
+    empty, filled = np.zeros(panel_slots.NUM_SLOTS, dtype=bool), np.zeros(panel_slots.NUM_SLOTS, dtype=bool)
+
+    def mark(target: np.ndarray, names) -> None:
+        target[[panel_slots.slot_of(n) for n in names]] = True
+
+    has_top = {"top": True, "dress": True, "jumpsuit": True, "skirt": False, "pants": False}.get(a.kind) if a.top is None else a.top != NONE
+    bottom = a.bottom if a.bottom is not None else {"top": NONE, "skirt": None, "pants": "pants", "jumpsuit": "pants"}.get(a.kind)
+    if a.bottom is None and a.kind == "skirt":
+        bottom = "skirt"  # some skirt: its front and back, whatever the family
+    if has_top is False:
+        mark(empty, _TOP_SLOTS)
+    elif has_top:
+        mark(filled, _TORSO_SLOTS)
+        for side, length, cuffs, strapless in (("right", a.sleeve_length, a.sleeve_cuffs, a.strapless),
+                                               ("left", a.left_sleeve_length, a.left_sleeve_cuffs, a.left_strapless)):
+            sleeve, band, flare = _SIDE_SLOTS[side]
+            if length == "sleeveless" or strapless:
+                mark(empty, sleeve + band + flare)
+                continue
+            if length is not None:
+                mark(filled, sleeve)
+            if cuffs is not None:
+                has_band, has_flare = _cuff_parts(cuffs)
+                mark(filled if has_band else empty, band)
+                mark(filled if has_flare else empty, flare)
+                if cuffs != NONE:
+                    mark(filled, sleeve)  # cuffs end a sleeve
+        collar = "hood" if a.hood and a.collar is None else a.collar
+        if a.strapless or a.left_strapless:
+            collar = NONE  # GarmentCode puts no collar on a strapless bodice
+        if collar is not None:
+            mark(filled if collar in ("turtleneck", "lapel") else empty, _COLLAR_SLOTS)
+            mark(filled if collar == "hood" else empty, _HOOD_SLOTS)
+        elif a.hood is False:
+            mark(empty, _HOOD_SLOTS)
+    if a.waistband is not None:
+        mark(empty if a.waistband == NONE else filled, ("wb_back", "wb_front"))
+    first = panel_slots.FIRST_BOTTOM_SLOT
+    if bottom == NONE:
+        empty[first:] = True
+    elif bottom == "skirt":
+        filled[first:first + 2] = True
+    elif bottom is not None:
+        family = _FAMILY_OF_BOTTOM[bottom]
+        names = panel_slots.BOTTOM_SLOT_NAMES[family]
+        empty[first:] = [name is None for name in names]
+        filled[first:first + _LEAST_BOTTOM_PANELS[family]] = True
+        if family == panel_slots.PANTS and a.pant_cuffs is not None:
+            has_band, has_flare = _cuff_parts(a.pant_cuffs)
+            mark(filled if has_band else empty, _PANT_CUFF_SLOTS[0])
+            mark(filled if has_flare else empty, _PANT_CUFF_SLOTS[1])
+    return empty & ~filled, filled

@@ -69,6 +69,10 @@ class PatternAutoEncoderRuntime:
         self.latent_shape = tuple(self.entry["latent_shape"])  # (T, d)
         self.levels = int(self.entry["levels"])
         self.max_edges = int(self.entry.get("max_edges", rep.MAX_EDGES))
+        # The codes of a slot no panel fills (`sewingldm export empty-slot`), what a sampler holds an empty slot at;
+        # None for an entry exported without them.
+        empty = self.entry.get("empty_slot_latent")
+        self.empty_slot_latent = None if empty is None else np.asarray(empty["codes"], dtype=np.float32).reshape(self.latent_shape)
 
     @property
     def name(self) -> str:

@@ -157,17 +157,6 @@ def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
                                f"{space['autoencoder_version']}, not of the installed {autoencoder.version}: export both together")
 
 
-def check_slot_reader(slot_reader, autoencoder) -> None:
-    """The slot reader's empty-slot latent is a code of one auto-encoder: refused at load with any other."""
-    from .autoencoder import latent_space_of
-    from .models import ModelUnavailable
-
-    space = slot_reader.latent_space
-    if space["encoder_sha256"] != latent_space_of(autoencoder)["encoder_sha256"]:
-        raise ModelUnavailable(f"{slot_reader.entry['name']} {slot_reader.entry['version']} holds the empty slot of "
-                               f"{autoencoder.name} {space['autoencoder_version']}, not of the installed {autoencoder.version}: export it again")
-
-
 def initial_noise(seed: int, sample: int, attempt: int, shape: tuple[int, int]) -> np.ndarray:
     """x_T of one sample, (39, S) float32: fixed by (seed, sample index, attempt)."""
     return np.random.default_rng([seed, sample, attempt]).standard_normal(shape).astype(np.float32)
@@ -239,7 +228,7 @@ class PatternGenerator:
     """Text / sketch / body -> valid GarmentCode patterns, through the committed ONNX models."""
 
     def __init__(self, model_dir=None, threads: int | None = None, autoencoder=None, read_sketches: bool = True,
-                 check_attributes: bool = True, grade_bodies: bool = True):
+                 check_attributes: bool = True, grade_bodies: bool = True, prompt_slots: bool = True):
         """read_sketches: a sketch without a prompt is read by the sketch reader (when installed) into a prompt;
         check_attributes: a draw that contradicts the asked-for garment is redrawn; grade_bodies: draws of a
         denoiser that draws for the mean body are graded to the request's body (BODY_GRADING). All off: the
@@ -270,8 +259,9 @@ class PatternGenerator:
                 self.slot_reader = SlotReaderRuntime(model_dir, threads)
             except ModelUnavailable:
                 pass  # every slot is then the denoiser's to fill or leave
-            if self.slot_reader is not None:
-                check_slot_reader(self.slot_reader, self.autoencoder)
+        # The latent a slot read as empty is held at: the auto-encoder's (None where its entry has none: no slot is held).
+        self.empty_latent = self.autoencoder.empty_slot_latent
+        self.prompt_slots = prompt_slots
         self.check_attributes = check_attributes
         self.grades_bodies = grade_bodies and self.denoiser.entry.get("body_grading") == BODY_GRADING
         self.mean_body = complete_measurements({})  # the body a BODY_GRADING denoiser draws for
@@ -408,12 +398,23 @@ class PatternGenerator:
                 and present is not None and bool(present[0] > 0))
 
     def sure_slots(self, request: GenerationRequest) -> tuple[np.ndarray, np.ndarray] | None:
-        """((39,) bool the slots the request's sketch surely leaves empty, (39,) bool those it surely fills): the
-        slot reader's reading, or None without a sketch or a slot reader. A caption names about half of a garment's
-        parts and no count of gores or tiers; the drawing shows them (docs/results.md, session 22)."""
-        if self.slot_reader is None or request.sketch_front is None:
-            return None
-        return self.slot_reader.sure_slots(request.sketch_front, request.sketch_back)
+        """((39,) bool the slots the request surely leaves empty, (39,) bool those it surely fills), or None where
+        nothing is sure. Two readings, joined: what the prompt's words fix (`attribute_slots`: "sleeveless" empties
+        the sleeves, "banded cuffs" fills the bands), and the slot reader's reading of the sketch. A caption names
+        about half of a garment's parts and no count of gores or tiers; the drawing shows them (docs/results.md,
+        sessions 22 and 24). Where the two disagree the prompt wins: the user said it."""
+        from ..conditions.attributes import attribute_slots
+        from ..conditions.captions import prompt_attributes
+
+        prompt = (request.prompt or "").strip()
+        stated = attribute_slots(prompt_attributes(prompt)) if prompt and self.prompt_slots else None
+        drawn = None
+        if self.slot_reader is not None and request.sketch_front is not None:
+            drawn = self.slot_reader.sure_slots(request.sketch_front, request.sketch_back)
+        if stated is None or drawn is None:
+            return stated if drawn is None else drawn
+        empty = (stated[0] | drawn[0]) & ~stated[1]
+        return empty, (stated[1] | drawn[1]) & ~stated[0]
 
     def empty_slots(self, request: GenerationRequest) -> np.ndarray | None:
         """(39,) bool: the slots the request's sketch surely leaves empty (`sure_slots`), or None."""
@@ -424,7 +425,7 @@ class PatternGenerator:
                        empty: np.ndarray | None = None) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers, from the
         condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding). `empty` (39,) bool:
-        slots held at the slot reader's empty-slot latent (`empty_slots`: those the sketch leaves empty), whether or
+        slots held at the auto-encoder's empty-slot latent (`empty_slots`: those the request leaves empty), whether or
         not the attempt's feeds keep the sketch."""
         conditional, unconditional = feeds
         n = len(indices)
@@ -433,8 +434,8 @@ class PatternGenerator:
         composed = {}
         if self.sketch_led(request, conditional):
             composed = dict(text_only=repeat(without_sketch(feeds)[0]), sketch_guidance=SKETCH_LED_SKETCH_GUIDANCE * guidance)
-        if empty is not None and empty.any():
-            empty_x0 = self.slot_reader.empty_latent.reshape(self.denoiser.token_shape) / self.denoiser.latent_scale  # (39, S)
+        if empty is not None and empty.any() and self.empty_latent is not None:
+            empty_x0 = self.empty_latent.reshape(self.denoiser.token_shape) / self.denoiser.latent_scale  # (39, S)
             composed.update(known_x0=np.repeat(empty_x0[None], n, axis=0), known=np.repeat(empty[None], n, axis=0))
         x0 = guided_sample(self.denoiser, noise, repeat(conditional), repeat(unconditional), request.steps, guidance,
                            self.denoiser.clip_x0, **composed)

@@ -182,15 +182,12 @@ def filled_probabilities(logits: np.ndarray) -> np.ndarray:
 
 
 class SlotReaderRuntime(_ReaderSession):
-    """The committed slot reader, with the latent of an empty slot in the auto-encoder's latent space it was exported
-    for (the per-value mode of the encoder's codes of empty slots, (39 G, d))."""
+    """The committed slot reader: which of the 39 panel slots a drawing fills."""
 
     name = SLOT_READER
 
     def __init__(self, model_dir, threads: int | None = None):
         super().__init__(model_dir, threads)
-        self.empty_latent = np.asarray(self.entry["empty_slot_latent"]["codes"], dtype=np.float32)  # (39 G, d)
-        self.latent_space = self.entry["latent_space"]
         self.views = int(self.entry["model_config"].get("views", 1))  # 2: it reads the back drawing too
 
     def filled(self, front: np.ndarray, back: np.ndarray | None = None) -> np.ndarray:
