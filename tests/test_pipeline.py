@@ -18,7 +18,8 @@ from service.pattern.spec import parse_specification, specification_to_dict
 @pytest.fixture(scope="module")
 def generators():
     try:
-        return PatternGenerator(threads=1), PatternGenerator(threads=1, read_sketches=False, check_attributes=False, prompt_slots=False)
+        return PatternGenerator(threads=1), PatternGenerator(threads=1, read_sketches=False, check_attributes=False, prompt_slots=False,
+                                                            prompt_necklines=False)
     except ModelUnavailable as error:
         pytest.skip(f"the generator is not installed: {error}")
 
@@ -409,3 +410,15 @@ def test_the_first_draws_are_what_generate_starts_from(generators):
             assert [spec_bytes(s) for s in served] == [spec_bytes(d.specification) for d in draws]
             return
     pytest.fail("no seed gave two whole, valid first draws")
+
+
+def test_the_neckline_a_prompt_names_is_the_one_drawn(generators):
+    """The denoiser draws a V where a round neckline is asked for (seed 0); the pipeline draws it round."""
+    checked, bare = generators
+    request = GenerationRequest(prompt="a fitted top with long sleeves and a round neckline", seed=0, steps=12)
+    assert prompt_attributes(request.prompt).neckline == "round"
+    drawn = pattern_attributes(checked.generate(request)[0], decoded=True)
+    assert drawn.neckline == drawn.left_neckline == "round"
+    # What makes this a check of the drawing, not of the denoiser: unshaped, the same draw is not round. (A generator
+    # that draws it round itself makes this line fail: then pick a prompt whose neckline it misses.)
+    assert pattern_attributes(bare.generate(request)[0], decoded=True).neckline != "round"

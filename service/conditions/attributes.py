@@ -516,6 +516,11 @@ def _neckline(g: _Geometry, name: str, label: str) -> str | None:
     return "square" if vertical else "trapezoid"
 
 
+def panel_neckline(spec: Specification, name: str, label: str) -> str | None:
+    """The neckline shape (NECKLINES) of one torso panel, read from its edges labelled `label` (None: no such edges)."""
+    return _neckline(_Geometry(spec), name, label)
+
+
 def _strapless(g: _Geometry, side: str) -> bool | None:
     names = [n for n in _torso(side) if n in g.panels]
     if not names:
