@@ -102,7 +102,7 @@ def main() -> None:
     mode.add_argument("--reader-only", action="store_true", help="score the sketch reader's reading, without generating")
     args = parser.parse_args()
     generator = PatternGenerator(args.model_dir, threads=args.threads, read_sketches=not args.bare, check_attributes=not args.bare,
-                                 prompt_slots=not args.bare, prompt_necklines=not args.bare)
+                                 prompt_slots=not args.bare, draw_as_asked=not args.bare)
     if args.reader_only and generator.sketch_reader is None:
         raise SystemExit("--reader-only: no sketch reader is installed")
     cases = []

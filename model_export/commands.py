@@ -71,7 +71,7 @@ def cmd_evaluate_generate(args) -> int:
         return 2
     samples = selected_samples(args)
     generator = PatternGenerator(args.model_dir, read_sketches=not args.bare, check_attributes=not args.bare, prompt_slots=not args.bare,
-                                 prompt_necklines=not args.bare,
+                                 draw_as_asked=not args.bare,
                                  grade_bodies=not (args.bare or args.no_grade))
     result = evaluate_generation(generator, samples, conditions, args.steps, args.guidance, args.diversity_seeds)
     print(f"evaluate generate ({','.join(conditions)}; {args.split} of {args.data}; {args.steps} steps, guidance {args.guidance}"

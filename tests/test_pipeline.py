@@ -19,7 +19,7 @@ from service.pattern.spec import parse_specification, specification_to_dict
 def generators():
     try:
         return PatternGenerator(threads=1), PatternGenerator(threads=1, read_sketches=False, check_attributes=False, prompt_slots=False,
-                                                            prompt_necklines=False)
+                                                            draw_as_asked=False)
     except ModelUnavailable as error:
         pytest.skip(f"the generator is not installed: {error}")
 
@@ -422,3 +422,15 @@ def test_the_neckline_a_prompt_names_is_the_one_drawn(generators):
     # What makes this a check of the drawing, not of the denoiser: unshaped, the same draw is not round. (A generator
     # that draws it round itself makes this line fail: then pick a prompt whose neckline it misses.)
     assert pattern_attributes(bare.generate(request)[0], decoded=True).neckline != "round"
+
+
+def test_the_lengths_a_prompt_names_are_the_ones_drawn(generators):
+    """Unfitted, seed 0 draws this skirt mid calf and these sleeves short and three-quarter; the pipeline moves the hem
+    and the sleeve ends into the asked classes."""
+    checked, bare = generators
+    for prompt, fields in (("a knee-length pencil skirt with a wide waistband", {"bottom_length": "knee length", "waistband_width": "wide"}),
+                           ("a fitted shirt with elbow-length sleeves", {"sleeve_length": "elbow length", "left_sleeve_length": "elbow length"})):
+        request = GenerationRequest(prompt=prompt, seed=0, steps=12)
+        drawn, unfitted = (pattern_attributes(g.generate(request)[0], decoded=True) for g in (checked, bare))
+        assert {k: getattr(drawn, k) for k in fields} == fields
+        assert {k: getattr(unfitted, k) for k in fields} != fields  # (as in the neckline test: what makes it a check)

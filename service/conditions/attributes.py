@@ -466,16 +466,24 @@ def _sleeve(g: _Geometry, side: str, body: BodyLengths) -> tuple[str | None, str
     if name not in g.panels:
         return "sleeveless", None
     cuffs = _cuffs(g, f"sl_{side}_cuff_f", f"sl_{side}_cuff_skirt_f")
+    share = _sleeve_length_share(g, side, body)
+    return (None if share is None else length_class(share, SLEEVE_LENGTH_BINS)), cuffs
+
+
+def _sleeve_length_share(g: _Geometry, side: str, body: BodyLengths) -> float | None:
+    """A sleeve's length as GarmentCode's sleeve.length (the value `sleeve_length` classes), None without one."""
+    name = f"{side}_sleeve_f"
+    if name not in g.panels or not any(n in g.panels for n in _torso(side)):
+        return None
     armhole = g.edges_stitched_to(name, _torso(side))
     if not armhole:
-        return None, cuffs
+        return None
     x = g.vertices(name)[:, 0]
     arm_x = np.concatenate([g.polyline(name, k)[:, 0] for k in armhole])
     # the sleeve body runs from the armhole to the far end of the panel, the opening
     body_cm = arm_x.min() - x.min() if arm_x.mean() > x.mean() else x.max() - arm_x.max()
     cuff_cm = sum(float(np.ptp(g.vertices(c)[:, 1])) for c in (f"sl_{side}_cuff_f", f"sl_{side}_cuff_skirt_f") if c in g.panels)
-    share = _sleeve_share(float(body_cm), float(np.ptp(arm_x)), cuff_cm, body.arm_length)
-    return length_class(share, SLEEVE_LENGTH_BINS), cuffs
+    return _sleeve_share(float(body_cm), float(np.ptp(arm_x)), cuff_cm, body.arm_length)
 
 
 def _collar(g: _Geometry) -> str:
@@ -574,12 +582,20 @@ def _waistband_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
     if not names:
         return {"waistband": NONE}
     fitted = any(e.curvature is not None for n in names for e in g.panels[n].edges)  # a fitted band follows the body's curve
+    return {"waistband": "fitted" if fitted else "straight",
+            "waistband_width": length_class(_waistband_width_share(g, body), WAISTBAND_WIDTH_BINS)}
+
+
+def _waistband_width_share(g: _Geometry, body: BodyLengths) -> float | None:
+    """The waistband's width at its middle as a share of the hip line (the value `waistband_width` classes)."""
+    names = [n for n in ("wb_front", "wb_back") if n in g.panels]
+    if not names:
+        return None
     points = g.outline(names[0])
     middle = 0.5 * (points[:, 0].min() + points[:, 0].max())
     heights = _crossings_at(points, middle)
     width = float(np.ptp(heights)) if len(heights) >= 2 else float(np.ptp(points[:, 1]))
-    return {"waistband": "fitted" if fitted else "straight",
-            "waistband_width": length_class(width / body.hips_line, WAISTBAND_WIDTH_BINS)}
+    return width / body.hips_line
 
 
 def _crossings_at(points: np.ndarray, x: float) -> np.ndarray:
@@ -715,13 +731,18 @@ def _rise_from_split(front_over_back: float, body: BodyLengths) -> float:
 
 
 def _bottom_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
+    return _bottom_reading(g, body)[0]
+
+
+def _bottom_reading(g: _Geometry, body: BodyLengths) -> tuple[dict[str, Any], float | None]:
+    """(the bottom's fields, its length as a share of the leg from the hip line: the value `bottom_length` classes)."""
     legs = [n for n in g.panels if _is_bottom(n)]
     try:
         family = panel_slots.pattern_bottom_family(legs)
     except panel_slots.PanelNameError:
-        return {}
+        return {}, None
     if family is None:
-        return {"bottom": NONE}
+        return {"bottom": NONE}, None
     circumference = sum(g.edge_length(n, k) for n in legs for k in _waist_edges(g, n))
     high_low = False
     if family == panel_slots.PANTS:
@@ -751,6 +772,7 @@ def _bottom_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
         else:
             bottom = "multi-level skirt" if family == panel_slots.LEVELS else "godet skirt"
     fields: dict[str, Any] = {"bottom": bottom}
+    share = None
     if depth is not None:
         tops = [sum(g.edge_length(n, k) for k in _waist_edges(g, n)) for n in ("skirt_front", "skirt_back") if n in g.panels]
         if gathered and len(tops) == 2 and min(tops) > 0:
@@ -764,7 +786,17 @@ def _bottom_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
             g, "pant_r_cuff_f", "pant_r_cuff_skirt_f")
     else:
         fields["slit"] = any(_has_slit(g, n) for n in legs if not n.startswith("ins_"))
-    return fields
+    return fields, share
+
+
+def length_shares(spec: Specification, body: BodyLengths = MEAN_BODY) -> dict[str, float]:
+    """The lengths `pattern_attributes` classes, as the fractions its bins cut: "bottom_length" (of the leg, from
+    the hip line), "sleeve_length" and "left_sleeve_length" (GarmentCode's sleeve.length), "waistband_width" (of the
+    hip line). Absent where not read."""
+    g = _Geometry(spec)
+    shares = {"bottom_length": _bottom_reading(g, body)[1], "sleeve_length": _sleeve_length_share(g, "right", body),
+              "left_sleeve_length": _sleeve_length_share(g, "left", body), "waistband_width": _waistband_width_share(g, body)}
+    return {name: share for name, share in shares.items() if share is not None}
 
 
 def pattern_attributes(spec: Specification, body: BodyLengths = MEAN_BODY, decoded: bool = False) -> GarmentAttributes:

@@ -229,12 +229,12 @@ class PatternGenerator:
 
     def __init__(self, model_dir=None, threads: int | None = None, autoencoder=None, read_sketches: bool = True,
                  check_attributes: bool = True, grade_bodies: bool = True, prompt_slots: bool = True,
-                 prompt_necklines: bool = True):
+                 draw_as_asked: bool = True):
         """read_sketches: a sketch without a prompt is read by the sketch reader (when installed) into a prompt;
         check_attributes: a draw that contradicts the asked-for garment is redrawn; grade_bodies: draws of a
         denoiser that draws for the mean body are graded to the request's body (BODY_GRADING); prompt_slots: the
-        panel slots the prompt's words fix are held (`sure_slots`); prompt_necklines: the necklines the prompt names
-        are drawn in that shape (`necklines.shape_necklines`). All off: the bare model."""
+        panel slots the prompt's words fix are held (`sure_slots`); draw_as_asked: the necklines and lengths the prompt
+        names are drawn so (`necklines.shape_necklines`, `lengths.fit_lengths`). All off: the bare model."""
         from ..conditions.body import complete_measurements
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
@@ -264,7 +264,7 @@ class PatternGenerator:
         # The latent a slot read as empty is held at: the auto-encoder's (None where its entry has none: no slot is held).
         self.empty_latent = self.autoencoder.empty_slot_latent
         self.prompt_slots = prompt_slots
-        self.prompt_necklines = prompt_necklines
+        self.draw_as_asked = draw_as_asked
         self.check_attributes = check_attributes
         self.grades_bodies = grade_bodies and self.denoiser.entry.get("body_grading") == BODY_GRADING
         self.mean_body = complete_measurements({})  # the body a BODY_GRADING denoiser draws for
@@ -330,12 +330,13 @@ class PatternGenerator:
         from ..conditions.attributes import BodyLengths
         from ..conditions.body import complete_measurements
         from ..conditions.captions import prompt_attributes
+        from ..conditions.lengths import fit_lengths
         from ..conditions.necklines import shape_necklines
 
         check_request(request)
         prompt, requested = self.resolve_prompt(request)
-        # The necklines the user's own words name (a sketch reader's reading is a guess, and is not drawn in).
-        necklines = prompt_attributes(prompt) if self.prompt_necklines and (request.prompt or "").strip() else None
+        # The necklines and lengths the user's own words name (a sketch reader's reading is a guess: not drawn in).
+        as_asked = prompt_attributes(prompt) if self.draw_as_asked and (request.prompt or "").strip() else None
         if not self.check_attributes:
             requested = None
         body = complete_measurements(request.body)
@@ -360,8 +361,9 @@ class PatternGenerator:
                 if drawn is None:
                     continue
                 spec, came_apart = drawn
-                if necklines is not None:
-                    spec, _ = shape_necklines(spec, necklines)
+                if as_asked is not None:
+                    spec, _ = shape_necklines(spec, as_asked)
+                    spec, _ = fit_lengths(spec, as_asked, lengths)
                 # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
                 misses = _contradiction_count(requested, spec, lengths) + int(came_apart) + _slots_left_empty(filled, spec)
                 if best[i] is None or misses < best[i][0]:

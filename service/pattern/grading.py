@@ -120,7 +120,7 @@ def _arc_midpoint(start: np.ndarray, end: np.ndarray, params) -> np.ndarray:
     return center + radius * np.array([np.cos(angle), np.sin(angle)])
 
 
-def _panel_points(panel) -> tuple[np.ndarray, list[tuple[int, str, int]]]:
+def panel_points(panel) -> tuple[np.ndarray, list[tuple[int, str, int]]]:
     """(all 2D points of the panel (k, 2): its vertices, then each curved edge's control or arc-midpoint points,
     [(edge index, curve type, first row of its points)])."""
     vertices = np.asarray(panel.vertices, dtype=np.float64)
@@ -139,8 +139,8 @@ def _panel_points(panel) -> tuple[np.ndarray, list[tuple[int, str, int]]]:
     return np.concatenate(rows), curves
 
 
-def _rebuilt_panel(panel, points: np.ndarray, curves, translation: np.ndarray) -> dict:
-    """The panel's JSON with its points replaced by `points` (same rows as `_panel_points`)."""
+def rebuilt_panel(panel, points: np.ndarray, curves, translation: np.ndarray) -> dict:
+    """The panel's JSON with its points replaced by `points` (same rows as `panel_points`)."""
     count = len(panel.vertices)
     vertices = points[:count]
     document = panel.model_dump(mode="json", exclude_none=True)
@@ -234,13 +234,13 @@ def grade_pattern(spec: Specification, source: Mapping[str, float], target: Mapp
         return spec.model_copy(deep=True)
     arms = _arm_frames(spec)
     shift = _lower_shift(spec, grading.waist)
-    # Everything but the panels as it was; each panel is rebuilt from its own dump in `_rebuilt_panel`.
+    # Everything but the panels as it was; each panel is rebuilt from its own dump in `rebuilt_panel`.
     document = spec.model_dump(mode="json", exclude_none=True, exclude={"pattern": {"panels"}})
     document["pattern"]["panels"] = {}
     for name, panel in spec.pattern.panels.items():
         rotation = euler_to_matrix(panel.rotation)  # (3, 3)
         translation = np.asarray(panel.translation, dtype=np.float64)
-        points, curves = _panel_points(panel)  # (k, 2)
+        points, curves = panel_points(panel)  # (k, 2)
         world = np.concatenate([panel_to_world(points, rotation, translation), translation[None]])  # (k + 1, 3)
         side = int(np.sign(world[:-1, 0].mean())) or 1
         if panel_label(name) == "arm" and side in arms:
@@ -254,5 +254,5 @@ def grade_pattern(spec: Specification, source: Mapping[str, float], target: Mapp
             # GarmentCode lays front and back panels out at fixed depths in front of and behind any body.
             new_translation[2] = translation[2]
         local = (moved[:-1] - new_translation) @ rotation  # (k, 3): back into the panel frame
-        document["pattern"]["panels"][name] = _rebuilt_panel(panel, local[:, :2], curves, new_translation)
+        document["pattern"]["panels"][name] = rebuilt_panel(panel, local[:, :2], curves, new_translation)
     return Specification.model_validate(document)
