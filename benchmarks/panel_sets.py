@@ -1,7 +1,7 @@
 """Benchmark: what knowing a drawing's panel set is worth to the generator, and how much of it a slot reader gives.
 
     python benchmarks/panel_sets.py [--data ../shared/data/garmentcodedata] [--start 30] [--stop 268]
-        [--conditions text,sketch,body] [--model-dir DIR] [--readings none,prompt,reader,prompt+reader,truth-empty,truth]
+        [--conditions text,sketch,body] [--model-dir DIR] [--readings none,prompt,reader,prompt+reader,truth-empty,truth] [--seed S]
 
 For the validation samples [start:stop], generates from each sample's own conditions through `PatternGenerator`
 (as `sewingldm evaluate generate` does, one seed) with the slot reading replaced by:
@@ -65,6 +65,7 @@ def main() -> int:
     parser.add_argument("--conditions", default="text,sketch,body")
     parser.add_argument("--model-dir", default=str(MODEL_DIR))
     parser.add_argument("--readings", default=",".join(READINGS))
+    parser.add_argument("--seed", type=int, default=0, help="the sampling seed of every request (the evaluation's is 0)")
     args = parser.parse_args()
     readings = [r.strip() for r in args.readings.split(",") if r.strip()]
     unknown = [r for r in readings if r not in READINGS]
@@ -92,8 +93,8 @@ def main() -> int:
         else:
             generator.slot_reader = TruthReading(samples, redraw_missing=reading == "truth")
         started = time.perf_counter()
-        result = evaluate_generation(generator, samples, conditions, 12, 3.0, diversity_seeds=1)
-        print(f"{reading} ({','.join(conditions)}; validation [{args.start}:{args.stop}], {time.perf_counter() - started:.0f} s): "
+        result = evaluate_generation(generator, samples, conditions, 12, 3.0, diversity_seeds=1, seed=args.seed)
+        print(f"{reading} ({','.join(conditions)}; validation [{args.start}:{args.stop}], seed {args.seed}, {time.perf_counter() - started:.0f} s): "
               + format_generation_metrics(result["metrics"], result["attributes"]))
     return 0
 

@@ -8,7 +8,8 @@ from conftest import GARMENTCODEDATA, needs_shared_data
 
 from model_export.data import find_samples
 from service.conditions.attributes import (
-    PANTS_LENGTH_BINS, SKIRT_LENGTH_BINS, SLEEVE_LENGTH_BINS, WAISTBAND_WIDTH_BINS, GarmentAttributes, length_shares,
+    PANTS_LENGTH_BINS, SHIRT_LENGTH_BINS, SKIRT_LENGTH_BINS, SLEEVE_LENGTH_BINS, WAISTBAND_WIDTH_BINS, GarmentAttributes,
+    length_shares,
     pattern_attributes,
 )
 from service.conditions.lengths import fit_lengths
@@ -63,7 +64,7 @@ def test_real_garments_take_every_asked_length_and_stay_valid():
         spec = sample.load_pattern()
         drawn = pattern_attributes(spec)
         assert fit_lengths(spec, drawn)[1] == [], sample.sample_id
-        fields = {"waistband_width": WAISTBAND_WIDTH_BINS, "sleeve_length": SLEEVE_LENGTH_BINS,
+        fields = {"waistband_width": WAISTBAND_WIDTH_BINS, "sleeve_length": SLEEVE_LENGTH_BINS, "top_length": SHIRT_LENGTH_BINS,
                   "bottom_length": PANTS_LENGTH_BINS if drawn.bottom == "pants" else SKIRT_LENGTH_BINS}
         for field, bins in fields.items():
             if field not in length_shares(spec) or (field == "bottom_length" and drawn.bottom == "godet skirt"):

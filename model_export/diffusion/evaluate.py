@@ -63,13 +63,14 @@ def evaluate_generation(
     steps: int,
     guidance: float,
     diversity_seeds: int = 3,
+    seed: int = 0,
 ) -> dict:
     scores = ReconstructionScores()
     agreement: dict[str, list[bool]] = {}  # per attribute, generated vs asked (`asked_attributes`)
     agreement_design: dict[str, list[bool]] = {}  # per attribute, generated vs the design's whole description
     differing_pairs, pairs, latent_distances, failed = 0, 0, [], []
     for sample in tqdm(samples, desc="evaluate generate", unit="pattern", disable=not sys.stderr.isatty()):
-        request, attributes = sample_request(sample, conditions, seed=0, steps=steps, guidance=guidance)
+        request, attributes = sample_request(sample, conditions, seed=seed, steps=steps, guidance=guidance)
         try:
             generated = generator.generate(request)[0]
         except GenerationFailed:
@@ -86,8 +87,8 @@ def evaluate_generation(
         if diversity_seeds > 1:
             latents = [generator.autoencoder.encode_latent(generated)]
             sets = [panel_set(generated)]
-            for seed in range(1, diversity_seeds):
-                request.seed = seed
+            for other_seed in range(seed + 1, seed + diversity_seeds):
+                request.seed = other_seed
                 try:
                     other = generator.generate(request)[0]
                 except GenerationFailed:

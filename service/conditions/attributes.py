@@ -549,11 +549,15 @@ def _half_signature(g: _Geometry, side: str) -> np.ndarray:
     return np.array(values)
 
 
+def _fitted(g: _Geometry, torso: list[str]) -> bool:
+    return any(np.max(_interior_angles(g, n)) > DART_TIP_DEG for n in torso)  # darts: a fitted bodice
+
+
 def _top_fields(g: _Geometry, body: BodyLengths, asymmetry_share: float) -> dict[str, Any]:
     torso = [n for side in SIDES for n in _torso(side) if n in g.panels]
     if not torso:
         return {"top": NONE}
-    fitted = any(np.max(_interior_angles(g, n)) > DART_TIP_DEG for n in torso)  # darts: a fitted bodice
+    fitted = _fitted(g, torso)
     fields: dict[str, Any] = {"top": "fitted shirt" if fitted else "shirt"}
     if fitted:
         fields["top_length"] = "waist length"  # GarmentCode's fitted bodice always ends at the waist
@@ -789,13 +793,20 @@ def _bottom_reading(g: _Geometry, body: BodyLengths) -> tuple[dict[str, Any], fl
     return fields, share
 
 
+def _loose_shirt_length(g: _Geometry, body: BodyLengths) -> float | None:
+    torso = [n for side in SIDES for n in _torso(side) if n in g.panels]
+    return None if not torso or _fitted(g, torso) else _shirt_length(g, body)
+
+
 def length_shares(spec: Specification, body: BodyLengths = MEAN_BODY) -> dict[str, float]:
     """The lengths `pattern_attributes` classes, as the fractions its bins cut: "bottom_length" (of the leg, from
     the hip line), "sleeve_length" and "left_sleeve_length" (GarmentCode's sleeve.length), "waistband_width" (of the
-    hip line). Absent where not read."""
+    hip line), "top_length" (a loose shirt's, in waist lines; a fitted bodice always ends at the waist). Absent where
+    not read."""
     g = _Geometry(spec)
     shares = {"bottom_length": _bottom_reading(g, body)[1], "sleeve_length": _sleeve_length_share(g, "right", body),
-              "left_sleeve_length": _sleeve_length_share(g, "left", body), "waistband_width": _waistband_width_share(g, body)}
+              "left_sleeve_length": _sleeve_length_share(g, "left", body), "waistband_width": _waistband_width_share(g, body),
+              "top_length": _loose_shirt_length(g, body)}
     return {name: share for name, share in shares.items() if share is not None}
 
 

@@ -1,4 +1,4 @@
-"""Lengths drawn as a prompt asks: a skirt's or trousers' hem and a sleeve's end moved into the asked class.
+"""Lengths drawn as a prompt asks: hems, sleeve ends and a waistband's edge moved into the asked class.
 
 The denoiser places hems within a class or two of the asked one (docs/results.md, session 24: 40% of asked bottom
 lengths and 73% of sleeve lengths right), and the classes are a few centimetres wide. A pattern maker lengthens or
@@ -12,6 +12,8 @@ asked class, and the pieces sewn below the hem (trouser cuffs, sleeve cuffs) mov
   around the arc's centre, so that its hem stays concentric; others lengthen straight down. Godet skirts are left:
   their inserts are sewn into the hem.
 - Sleeves: the far end of both sleeve panels of a side, along the sleeve's axis, and that side's cuffs moved out.
+- A loose shirt's length: the torso panels' hems, and a waistband or bottom sewn below them moved down.
+- A waistband's width: its lower edge, and a bottom sewn to it moved down.
 
 A length is left as drawn where the move would make the pattern invalid (a hem pulled above the hips) or would not
 read as asked after two tries.
@@ -28,13 +30,13 @@ from ..pattern.placement import euler_to_matrix
 from ..pattern.spec import Specification
 from ..pattern.validation import validate_specification
 from .attributes import (
-    MEAN_BODY, PANTS_LENGTH_BINS, SKIRT_LENGTH_BINS, SLEEVE_LENGTH_BINS, WAISTBAND_WIDTH_BINS, BodyLengths, Bins,
+    MEAN_BODY, PANTS_LENGTH_BINS, SHIRT_LENGTH_BINS, SKIRT_LENGTH_BINS, SLEEVE_LENGTH_BINS, WAISTBAND_WIDTH_BINS, BodyLengths, Bins,
     GarmentAttributes, length_class, length_shares,
 )
 
 LENGTH_MARGIN = 0.15  # a fitted length lands this share of its class's range inside it (0.05 of the unit past an open end)
 HEM_BAND = 0.15  # a piece's hem: its vertices within this share of its depth from the lowest
-FIELDS = ("waistband_width", "bottom_length", "sleeve_length", "left_sleeve_length")
+FIELDS = ("top_length", "waistband_width", "bottom_length", "sleeve_length", "left_sleeve_length")
 
 
 def fit_lengths(spec: Specification, asked: GarmentAttributes, body: BodyLengths = MEAN_BODY) -> tuple[Specification, list[str]]:
@@ -52,7 +54,8 @@ def fit_lengths(spec: Specification, asked: GarmentAttributes, body: BodyLengths
         target = _target_share(share, bins, style)
         if before == style or target is None:
             continue
-        unit = {"bottom_length": body.leg_length, "waistband_width": body.hips_line}.get(field, body.arm_length)
+        unit = {"bottom_length": body.leg_length, "waistband_width": body.hips_line, "top_length": body.waist_line}.get(
+            field, body.arm_length)
         delta = (target - share) * unit  # cm; exact for a bottom, a first guess for a sleeve (its usable length is shorter)
         for _ in range(2):
             moved = _lengthened(spec, field, delta)
@@ -75,6 +78,8 @@ def fit_lengths(spec: Specification, asked: GarmentAttributes, body: BodyLengths
 def _bins(spec: Specification, field: str) -> Bins:
     if field == "waistband_width":
         return WAISTBAND_WIDTH_BINS
+    if field == "top_length":
+        return SHIRT_LENGTH_BINS
     if field != "bottom_length":
         return SLEEVE_LENGTH_BINS
     return PANTS_LENGTH_BINS if "pant_f_l" in spec.pattern.panels or "pant_f_r" in spec.pattern.panels else SKIRT_LENGTH_BINS
@@ -101,7 +106,19 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
     where the garment has no such hem to move."""
     document = spec.model_dump(mode="json", exclude_none=True)
     panels = spec.pattern.panels
-    if field == "waistband_width":
+    if field == "top_length":
+        torso = [n for n in ("right_ftorso", "right_btorso", "left_ftorso", "left_btorso") if n in panels]
+        if not torso:
+            return None
+        for name in torso:
+            document["pattern"]["panels"][name] = _moved_hem(panels[name], [], delta)
+        sewn_to_top = {o.panel for stitch in spec.pattern.stitches
+                       for side, o in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel in torso}
+        if any(_is_lower(n) for n in sewn_to_top):  # a band or bottom sewn to the hem moves down with it
+            for name in panels:
+                if _is_lower(name):
+                    document["pattern"]["panels"][name]["translation"][1] -= delta
+    elif field == "waistband_width":
         bands = [n for n in ("wb_front", "wb_back") if n in panels]
         if not bands:
             return None
@@ -137,6 +154,10 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
             if name.startswith(f"sl_{side}_cuff"):
                 document["pattern"]["panels"][name]["translation"] = (np.asarray(panels[name].translation) + delta * axis).tolist()
     return Specification.model_validate(document)
+
+
+def _is_lower(name: str) -> bool:
+    return name.startswith("wb_") or panel_slots.panel_label(name) == "leg"
 
 
 def _moved_band_edge(panel, delta: float) -> dict:
