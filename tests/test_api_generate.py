@@ -285,6 +285,18 @@ def test_the_same_seed_and_inputs_give_byte_identical_json(client, real_generato
     assert client.post("/validate", json=first.json()).json()["valid"]
 
 
+def test_the_returned_pattern_has_the_neckline_and_lengths_the_prompt_names(client, real_generator):
+    from service.conditions.attributes import pattern_attributes
+
+    request = {"prompt": "a fitted top with long sleeves and a round neckline", "seed": 0, "steps": 12}
+    response = client.post("/generate", json=request)
+    assert response.status_code == 200, response.text
+    assert client.post("/validate", json=response.json()).json()["valid"]
+    drawn = pattern_attributes(parse_specification(response.json()), decoded=True)
+    assert drawn.neckline == "round" and drawn.sleeve_length == drawn.left_sleeve_length == "long"
+    assert drawn.bottom == "none"  # "a top": the bottom slots were held empty
+
+
 def test_the_real_generator_takes_a_sketch_and_measurements(client, real_generator):
     response = client.post("/generate", data={"prompt": "a dress", "seed": "3", "steps": "4", "body": '{"height": 170}'},
                            files={"sketch": ("f.png", png_bytes((256, 256)), "image/png")})

@@ -434,3 +434,19 @@ def test_the_lengths_a_prompt_names_are_the_ones_drawn(generators):
         drawn, unfitted = (pattern_attributes(g.generate(request)[0], decoded=True) for g in (checked, bare))
         assert {k: getattr(drawn, k) for k in fields} == fields
         assert {k: getattr(unfitted, k) for k in fields} != fields  # (as in the neckline test: what makes it a check)
+
+
+def test_a_sketch_alone_is_drawn_to_the_lengths_its_reader_reads_and_nothing_else(generators):
+    from service.conditions.attributes import GarmentAttributes
+    from service.inference.pipeline import SKETCH_READ_LENGTHS
+
+    checked, bare = generators
+    read = GarmentAttributes(kind="dress", bottom="circle skirt", bottom_length="knee length", sleeve_length="short",
+                             left_sleeve_length="short", top_length="waist length", neckline="V")
+    sketch = np.zeros((128, 128), dtype=np.float32)
+    drawn = checked.drawn_as_asked(GenerationRequest(sketch_front=sketch), read)
+    assert drawn.known() == {"bottom_length": "knee length", "sleeve_length": "short", "left_sleeve_length": "short",
+                             "top_length": "waist length"} and set(drawn.known()) == set(SKETCH_READ_LENGTHS)
+    worded = GenerationRequest(prompt="a knee-length circle skirt dress with a V neckline", sketch_front=sketch)
+    assert checked.drawn_as_asked(worded, read) is read  # a prompt's words are drawn whole
+    assert bare.drawn_as_asked(worded, read) is None and checked.drawn_as_asked(worded, None) is None

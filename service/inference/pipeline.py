@@ -213,6 +213,8 @@ def guided_sample(
 # sketch guidance of 3 / 5 / 7 / 9, Panel L2 8.42 / 8.59 / 8.91 / 9.15 cm (docs/results.md, session 21). With a
 # prompt given, a stronger sketch guidance did not help (Panel Acc 79.0 / 79.0 / 76.5% at 3 / 5 / 7).
 SKETCH_LED_SKETCH_GUIDANCE = 7.0 / 3.0
+# The sketch reader's readings a sketch-only pattern is drawn to (`PatternGenerator.drawn_as_asked`).
+SKETCH_READ_LENGTHS = ("bottom_length", "sleeve_length", "left_sleeve_length", "top_length")
 
 
 def pad_tokens(features: np.ndarray, mask: np.ndarray, length: int) -> tuple[np.ndarray, np.ndarray]:
@@ -329,16 +331,13 @@ class PatternGenerator:
         redrawn with its next attempt; the valid draw with the fewest contradictions is kept."""
         from ..conditions.attributes import BodyLengths
         from ..conditions.body import complete_measurements
-        from ..conditions.captions import prompt_attributes
         from ..conditions.lengths import fit_lengths
         from ..conditions.necklines import shape_necklines
 
         check_request(request)
-        prompt, requested = self.resolve_prompt(request)
-        # The necklines and lengths the user's own words name (a sketch reader's reading is a guess: not drawn in).
-        as_asked = prompt_attributes(prompt) if self.draw_as_asked and (request.prompt or "").strip() else None
-        if not self.check_attributes:
-            requested = None
+        prompt, stated = self.resolve_prompt(request)
+        as_asked = self.drawn_as_asked(request, stated)
+        requested = stated if self.check_attributes else None
         body = complete_measurements(request.body)
         lengths = BodyLengths.from_measurements(body)
         graded_to = body if self.grades_bodies and request.grade and request.body else None
@@ -399,6 +398,20 @@ class PatternGenerator:
             return decoded.specification, came_apart
         graded = grade_pattern(decoded.specification, self.mean_body, body)
         return None if validate_specification(graded) else (graded, came_apart)
+
+    def drawn_as_asked(self, request: GenerationRequest, stated):
+        """What the returned pattern's necklines and lengths are drawn to (`shape_necklines`, `fit_lengths`), or None:
+        with a prompt, what its words name; with a sketch alone, the lengths the sketch reader reads off it, which it
+        reads better than the denoiser draws them (on validation [30:268]: bottom length 52% against 32%, sleeve
+        length 80% against 75%, top length 92% against 89%; docs/results.md, session 24). The reader reads no
+        neckline."""
+        from ..conditions.attributes import GarmentAttributes
+
+        if not self.draw_as_asked or stated is None:
+            return None
+        if (request.prompt or "").strip():
+            return stated
+        return GarmentAttributes(**{name: getattr(stated, name) for name in SKETCH_READ_LENGTHS})
 
     def sketch_led(self, request: GenerationRequest, conditional: dict[str, np.ndarray]) -> bool:
         """Whether a draw is led by the sketch: no prompt given but the sketch reader's, and the sketch in the feeds
