@@ -220,9 +220,10 @@ def load_onnx_weights(module: torch.nn.Module, onnx_path: str | Path, prefix: st
 
 
 def empty_slot_latent(autoencoder, samples: list) -> tuple[np.ndarray, int]:
-    """The latent of an empty slot in an auto-encoder's latent space, (39 G, d): per value, the commonest code among the slot's groups in the float
-    encoder's codes of these patterns where the slot is empty (an empty slot's codes vary a little with the rest of
-    the garment: mean spread 0.01 of a level on 300 training patterns of 1.2.0). Returns it and the patterns used."""
+    """The latent of an empty slot in an auto-encoder's latent space, (39 G, d): per value, the commonest code among
+    the slot's groups in the encoder's codes of these patterns where the slot is empty (an empty slot's codes vary a
+    little with the rest of the garment: mean spread 0.01 of a level on 300 training patterns of 1.2.0). Returns it
+    and the patterns used."""
     from service.pattern.panel_slots import occupied_slots
 
     codes, filled = [], []

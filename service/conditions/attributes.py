@@ -734,10 +734,6 @@ def _rise_from_split(front_over_back: float, body: BodyLengths) -> float:
     return float(np.clip(((1 + r) * hb - h) / slope, 0.5, 1.0))
 
 
-def _bottom_fields(g: _Geometry, body: BodyLengths) -> dict[str, Any]:
-    return _bottom_reading(g, body)[0]
-
-
 def _bottom_reading(g: _Geometry, body: BodyLengths) -> tuple[dict[str, Any], float | None]:
     """(the bottom's fields, its length as a share of the leg from the hip line: the value `bottom_length` classes)."""
     legs = [n for n in g.panels if _is_bottom(n)]
@@ -794,6 +790,7 @@ def _bottom_reading(g: _Geometry, body: BodyLengths) -> tuple[dict[str, Any], fl
 
 
 def _loose_shirt_length(g: _Geometry, body: BodyLengths) -> float | None:
+    """A loose shirt's `_shirt_length`; None for a fitted bodice (it always ends at the waist) or no top."""
     torso = [n for side in SIDES for n in _torso(side) if n in g.panels]
     return None if not torso or _fitted(g, torso) else _shirt_length(g, body)
 
@@ -818,7 +815,7 @@ def pattern_attributes(spec: Specification, body: BodyLengths = MEAN_BODY, decod
     g = _Geometry(spec)
     fields = _top_fields(g, body, DECODED_ASYMMETRY_SHARE if decoded else ASYMMETRY_SHARE)
     fields.update(_waistband_fields(g, body))
-    fields.update(_bottom_fields(g, body))
+    fields.update(_bottom_reading(g, body)[0])
     if fields.get("bottom") is not None:
         fields["kind"] = garment_kind(fields["top"], fields["bottom"], fields.get("top_length"))
     return GarmentAttributes(**fields)

@@ -236,7 +236,8 @@ class PatternGenerator:
         check_attributes: a draw that contradicts the asked-for garment is redrawn; grade_bodies: draws of a
         denoiser that draws for the mean body are graded to the request's body (BODY_GRADING); prompt_slots: the
         panel slots the prompt's words fix are held (`sure_slots`); draw_as_asked: the necklines and lengths the prompt
-        names are drawn so (`necklines.shape_necklines`, `lengths.fit_lengths`). All off: the bare model."""
+        names, or without one the lengths the sketch reader reads, are drawn so (`drawn_as_asked`). All off: the bare
+        model."""
         from ..conditions.body import complete_measurements
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
@@ -441,7 +442,7 @@ class PatternGenerator:
         return empty, (stated[1] | drawn[1]) & ~stated[0]
 
     def empty_slots(self, request: GenerationRequest) -> np.ndarray | None:
-        """(39,) bool: the slots the request's sketch surely leaves empty (`sure_slots`), or None."""
+        """(39,) bool: the slots the request surely leaves empty (`sure_slots`: its prompt's words, its sketch), or None."""
         sure = self.sure_slots(request)
         return None if sure is None else sure[0]
 
