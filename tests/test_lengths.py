@@ -19,10 +19,10 @@ from service.pattern.validation import validate_specification
 
 def skirt_document() -> dict:
     """A two-panel A-line skirt as GarmentCode cuts one: upright panels, the waist (lower_interface) on top at world
-    height 100, the hem 30 cm below it, the side seams sewn front to back."""
+    height 100, the hem 60 cm below it (mid calf on the mean body), the side seams sewn front to back."""
     def panel(z: float) -> dict:
-        return {"translation": [0.0, 70.0, z], "rotation": [0.0, 0.0, 0.0],
-                "vertices": [[-27.0, 0.0], [27.0, 0.0], [22.0, 30.0], [-22.0, 30.0]],
+        return {"translation": [0.0, 40.0, z], "rotation": [0.0, 0.0, 0.0],
+                "vertices": [[-27.0, 0.0], [27.0, 0.0], [22.0, 60.0], [-22.0, 60.0]],
                 "edges": [{"endpoints": [0, 1]}, {"endpoints": [1, 2]}, {"endpoints": [2, 3], "label": "lower_interface"},
                           {"endpoints": [3, 0]}]}
     return {"pattern": {"panels": {"skirt_front": panel(15.0), "skirt_back": panel(-15.0)},
@@ -32,18 +32,19 @@ def skirt_document() -> dict:
             "properties": {"curvature_coords": "relative", "units_in_meter": 100, "normalize_panel_translation": False}}
 
 
-@pytest.mark.parametrize("style", ["mini", "knee length", "ankle length"])
+@pytest.mark.parametrize("style", ["short", "knee length", "ankle length"])
 def test_a_skirt_is_lengthened_or_shortened_at_its_hem_into_the_asked_class(style):
     spec = parse_specification(skirt_document())
-    assert pattern_attributes(spec).bottom_length == "short"
+    assert pattern_attributes(spec).bottom_length == "mid calf"
     fitted, changes = fit_lengths(spec, GarmentAttributes(bottom_length=style))
+    shorter = style != "ankle length"
     assert pattern_attributes(fitted).bottom_length == style and validate_specification(fitted) == []
-    assert len(changes) == 1 and changes[0].startswith(f"bottom_length: short -> {style} ({'-' if style == 'mini' else '+'}")
+    assert len(changes) == 1 and changes[0].startswith(f"bottom_length: mid calf -> {style} ({'-' if shorter else '+'}")
     for name in ("skirt_front", "skirt_back"):
         before, after = spec.pattern.panels[name], fitted.pattern.panels[name]
         assert after.vertices[2:] == before.vertices[2:]  # the waist stays where it was
         hem = after.vertices[0][1]
-        assert after.vertices[1][1] == hem and (hem > 0) == (style == "mini")  # the hem moved, level
+        assert after.vertices[1][1] == hem and (hem > 0) == shorter  # the hem moved, level
     front, back = fitted.pattern.panels["skirt_front"], fitted.pattern.panels["skirt_back"]
     assert front.vertices == back.vertices  # front and back hang alike: the seams between them stay equal
     assert fit_lengths(fitted, GarmentAttributes(bottom_length=style))[1] == []  # already as asked: left alone
@@ -53,6 +54,8 @@ def test_lengths_not_asked_for_or_out_of_reach_stay():
     spec = parse_specification(skirt_document())
     assert fit_lengths(spec, GarmentAttributes(neckline="V"))[0] == spec
     assert fit_lengths(spec, GarmentAttributes(sleeve_length="long"))[1] == []  # no sleeve to lengthen
+    # A mini would pull the hem up past 70% of the side seams' drop: a skirt cut that short is another skirt.
+    assert fit_lengths(spec, GarmentAttributes(bottom_length="mini"))[1] == []
 
 
 @needs_shared_data
@@ -76,7 +79,9 @@ def test_real_garments_take_every_asked_length_and_stay_valid():
                 reached += got
                 missed += not got
                 assert got == (bool(changes) or getattr(drawn, field) == style)
-    assert reached > 9 * missed, (reached, missed)
+    # The misses: shorter hems that would climb past a slit's apex or most of a seam's drop, and sleeves already
+    # at their cuff's cap. On the first 400 samples, every fifth: 686 reached, 83 left (session 24).
+    assert reached > 7 * missed, (reached, missed)
 
 
 @needs_shared_data
@@ -91,3 +96,20 @@ def test_a_sleeve_end_moves_along_the_sleeve_with_its_cuff():
     assert np.linalg.norm(moved) > 1.0  # the cuff went with the sleeve's end
     assert fitted.pattern.panels["sl_right_cuff_f"].vertices == spec.pattern.panels["sl_right_cuff_f"].vertices
     assert fitted.pattern.panels["left_sleeve_f"] == spec.pattern.panels["left_sleeve_f"]  # the right sleeve was asked
+
+
+@needs_shared_data
+def test_a_godet_skirts_inserts_grow_with_its_slits():
+    from service.pattern.geometry import edge_length_of
+
+    sample = next(s for s in find_samples(GARMENTCODEDATA) if "ins_skirt_front_0" in s.load_pattern().pattern.panels
+                  and pattern_attributes(s.load_pattern()).bottom_length in ("knee length", "below knee", "mid calf"))
+    spec = sample.load_pattern()
+    fitted, changes = fit_lengths(spec, GarmentAttributes(bottom_length="ankle length"))
+    assert changes and pattern_attributes(fitted).bottom_length == "ankle length" and validate_specification(fitted) == []
+    panels = fitted.pattern.panels
+    sewn = [(a, b) for a, b, *_ in fitted.pattern.stitches if a.panel.startswith("ins_") or b.panel.startswith("ins_")]
+    assert sewn
+    for a, b in sewn:  # each insert's sides still match the slit they are sewn into
+        assert edge_length_of(panels[a.panel], a.edge) == pytest.approx(edge_length_of(panels[b.panel], b.edge), rel=0.02)
+    assert any(edge_length_of(panels[a.panel], a.edge) > edge_length_of(spec.pattern.panels[a.panel], a.edge) + 1 for a, _ in sewn)

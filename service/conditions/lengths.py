@@ -8,9 +8,9 @@ asked class, and the pieces sewn below the hem (trouser cuffs, sleeve cuffs) mov
 
 - Trousers: the four leg panels' hems, and their cuffs moved down.
 - Skirts: the hem piece of every gore: the front and back of a plain or circle skirt, the last tier of a tiered
-  one, each panel of a many-panel skirt. A piece cut under a circular arc (circle skirts) lengthens radially
-  around the arc's centre, so that its hem stays concentric; others lengthen straight down. Godet skirts are left:
-  their inserts are sewn into the hem.
+  one, each panel of a many-panel skirt, a godet skirt's front and back with their inserts scaled about their apex
+  to the slits' new length. A piece cut under a circular arc (circle skirts) lengthens radially around the arc's
+  centre, so that its hem stays concentric; others lengthen straight down.
 - Sleeves: the far end of both sleeve panels of a side, along the sleeve's axis, and that side's cuffs moved out.
 - A loose shirt's length: the torso panels' hems, and a waistband or bottom sewn below them moved down.
 - A waistband's width: its lower edge, and a bottom sewn to it moved down.
@@ -30,12 +30,14 @@ from ..pattern.placement import euler_to_matrix
 from ..pattern.spec import Specification
 from ..pattern.validation import validate_specification
 from .attributes import (
-    MEAN_BODY, PANTS_LENGTH_BINS, SHIRT_LENGTH_BINS, SKIRT_LENGTH_BINS, SLEEVE_LENGTH_BINS, WAISTBAND_WIDTH_BINS, BodyLengths, Bins,
-    GarmentAttributes, length_class, length_shares,
+    MEAN_BODY, PANTS_LENGTH_BINS, SHIRT_LENGTH_BINS, SKIRT_LENGTH_BINS, SLEEVE_LENGTH_BINS, WAISTBAND_WIDTH_BINS,
+    BodyLengths, Bins, GarmentAttributes, length_class, length_shares,
 )
 
 LENGTH_MARGIN = 0.15  # a fitted length lands this share of its class's range inside it (0.05 of the unit past an open end)
 HEM_BAND = 0.15  # a piece's hem: its vertices within this share of its depth from the lowest
+INSERT_RATIO_SPREAD = 0.02  # a godet insert scales to its slit's sides only where they grew alike (to 2%)
+MIN_EDGE_DROP = 0.3  # a shortened piece's edges up from its hem keep this share of their drop at least
 FIELDS = ("top_length", "waistband_width", "bottom_length", "sleeve_length", "left_sleeve_length")
 
 
@@ -112,6 +114,8 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
             return None
         for name in torso:
             document["pattern"]["panels"][name] = _moved_hem(panels[name], [], delta)
+            if document["pattern"]["panels"][name] is None:
+                return None
         sewn_to_top = {o.panel for stitch in spec.pattern.stitches
                        for side, o in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel in torso}
         if any(_is_lower(n) for n in sewn_to_top):  # a band or bottom sewn to the hem moves down with it
@@ -134,10 +138,19 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
         pieces, below = _bottom_hem_pieces(spec)
         if not pieces:
             return None
+        inserts = [n for n in below if n.startswith("ins_")]
         for name in pieces:
-            document["pattern"]["panels"][name] = _moved_hem(panels[name], _top_edges(spec, name), delta)
-        for name in below:  # cuffs hang from the hem: they move down with it
-            document["pattern"]["panels"][name]["translation"][1] -= delta
+            document["pattern"]["panels"][name] = _moved_hem(panels[name], _top_edges(spec, name), delta,
+                                                             _slit_ends(spec, name, inserts))
+            if document["pattern"]["panels"][name] is None:
+                return None
+        for name in below:
+            if name.startswith("ins_"):
+                document["pattern"]["panels"][name] = _scaled_insert(spec, document, name)
+                if document["pattern"]["panels"][name] is None:
+                    return None
+            else:  # cuffs hang from the hem: they move down with it
+                document["pattern"]["panels"][name]["translation"][1] -= delta
     else:
         side = "right" if field == "sleeve_length" else "left"
         sleeves = [n for n in (f"{side}_sleeve_f", f"{side}_sleeve_b") if n in panels]
@@ -191,10 +204,33 @@ def _bottom_hem_pieces(spec: Specification) -> tuple[list[str], list[str]]:
         return [n for n in legs if n.startswith("skirt_panel_")], []
     if family == panel_slots.SKIRT:
         return [n for n in ("skirt_front", "skirt_back") if n in panels], []
+    if family == panel_slots.GODET:  # the inserts sewn into the hem's slits grow with them
+        return [n for n in ("skirt_front", "skirt_back") if n in panels], [n for n in legs if n.startswith("ins_")]
     if family == panel_slots.LEVELS:
         last = max((k for k in range(5) if f"skirt_front_{k}" in panels or f"skirt_back_{k}" in panels), default=None)
         return ([n for n in (f"skirt_front_{last}", f"skirt_back_{last}") if n in panels] if last is not None else []), []
-    return [], []  # godet skirts (their inserts are sewn into the hem), or no bottom
+    return [], []  # no bottom
+
+
+def _scaled_insert(spec: Specification, document: dict, name: str) -> dict | None:
+    """A godet insert's JSON scaled about its apex so that its sides match the slits they are sewn into, as the slits
+    are in `document` (their hem ends moved). GarmentCode cuts an insert as a fan whose sides are the slit's."""
+    from ..pattern.geometry import edge_length_of
+    from ..pattern.spec import Panel
+
+    insert = spec.pattern.panels[name]
+    sewn = [(side.edge, other) for stitch in spec.pattern.stitches
+            for side, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel == name]
+    ratios = [edge_length_of(Panel.model_validate(document["pattern"]["panels"][o.panel]), o.edge) / edge_length_of(insert, k)
+              for k, o in sewn if edge_length_of(insert, k) > 0]
+    ends = [set(insert.edges[k].endpoints) for k, _ in sewn]
+    apex = set.intersection(*ends) if ends else set()
+    if not ratios or len(apex) != 1 or max(ratios) - min(ratios) > INSERT_RATIO_SPREAD:
+        return None  # the slit's sides grew unlike: no fan fits both
+    points, edge_curves = panel_points(insert)
+    top = points[apex.pop()]
+    scaled = top + (points - top) * float(np.mean(ratios))
+    return rebuilt_panel(insert, scaled, edge_curves, np.asarray(insert.translation, dtype=np.float64))
 
 
 def _top_edges(spec: Specification, name: str) -> list[int]:
@@ -217,9 +253,21 @@ def _is_above(other: str, name: str) -> bool:
     return other.startswith("skirt_") and level(other) < level(name)
 
 
-def _moved_hem(panel, top_edges: list[int], delta: float) -> dict:
+def _slit_ends(spec: Specification, name: str, inserts: list[str]) -> set[int]:
+    """The hem ends of a godet skirt panel's slits: the vertices of its edges sewn to inserts, but their apexes."""
+    panel = spec.pattern.panels[name]
+    edges = [side.edge for stitch in spec.pattern.stitches for side, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0]))
+             if side.panel == name and other.panel in inserts]
+    ends = [v for k in edges for v in panel.edges[k].endpoints]
+    apexes = {v for v in ends if ends.count(v) > 1}  # the two sides of a slit meet at its apex
+    return set(ends) - apexes
+
+
+def _moved_hem(panel, top_edges: list[int], delta: float, also: set[int] = frozenset()) -> dict | None:
     """One piece's JSON with its hem moved `delta` cm away from its top: radially around the top's arc centre for a
-    piece cut under a circular arc, else down its y axis (GarmentCode cuts skirt and trouser pieces upright)."""
+    piece cut under a circular arc, else down its y axis (GarmentCode cuts skirt and trouser pieces upright). `also`:
+    vertices that move with the hem wherever they lie (a godet slit's hem ends). None where a shorter hem would
+    climb past the vertices above it."""
     points, edge_curves = panel_points(panel)  # (k, 2): vertices, then curve points
     vertices = points[:len(panel.vertices)]
     tops = [panel.edges[k] for k in top_edges]
@@ -232,13 +280,22 @@ def _moved_hem(panel, top_edges: list[int], delta: float) -> dict:
         depth = -points[:, 1]
     on_top = {v for e in tops for v in e.endpoints}
     lowest, highest = depth[:len(vertices)].max(), depth[:len(vertices)].min()
-    hem = {v for v in range(len(vertices)) if v not in on_top and depth[v] >= lowest - HEM_BAND * (lowest - highest)}
+    hem = {v for v in range(len(vertices)) if v not in on_top and depth[v] >= lowest - HEM_BAND * (lowest - highest)} | set(also)
     moving = np.zeros(len(points), dtype=bool)
     moving[list(hem)] = True
     for index, _, row in edge_curves:  # a curve between two hem vertices (the hem itself) moves with them
         if set(panel.edges[index].endpoints) <= hem:
             count = 1 if panel.edges[index].curvature.type != curves.CUBIC else 2
             moving[row:row + count] = True
+    # A shorter hem may not climb past the vertices above it (a slit's apex, a hip corner): every edge from a hem
+    # vertex up to one that stays keeps at least MIN_EDGE_DROP of its drop.
+    for edge in panel.edges if delta < 0 else ():
+        a, b = edge.endpoints
+        if (a in hem) != (b in hem):
+            low, high = (a, b) if a in hem else (b, a)
+            drop = depth[low] - depth[high]
+            if drop <= 0 or drop + delta < MIN_EDGE_DROP * drop:
+                return None
     moved = points.copy()
     if center is None:
         moved[moving, 1] -= delta
