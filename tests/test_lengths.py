@@ -54,8 +54,16 @@ def test_lengths_not_asked_for_or_out_of_reach_stay():
     spec = parse_specification(skirt_document())
     assert fit_lengths(spec, GarmentAttributes(neckline="V"))[0] == spec
     assert fit_lengths(spec, GarmentAttributes(sleeve_length="long"))[1] == []  # no sleeve to lengthen
-    # A mini would pull the hem up past 70% of the side seams' drop: a skirt cut that short is another skirt.
-    assert fit_lengths(spec, GarmentAttributes(bottom_length="mini"))[1] == []
+    # A hem may not climb past the vertices above it: here nearly to the waist.
+    cut = parse_specification(skirt_document())
+    assert _lengthened_hem_refused(cut)
+
+
+def _lengthened_hem_refused(spec) -> bool:
+    """Whether moving the skirt's hem up by 95% of its drop is refused (`lengths._lengthened` gives None)."""
+    from service.conditions.lengths import _lengthened
+
+    return _lengthened(spec, "bottom_length", -0.95 * 60.0) is None and _lengthened(spec, "bottom_length", -0.5 * 60.0) is not None
 
 
 @needs_shared_data
@@ -79,9 +87,8 @@ def test_real_garments_take_every_asked_length_and_stay_valid():
                 reached += got
                 missed += not got
                 assert got == (bool(changes) or getattr(drawn, field) == style)
-    # The misses: shorter hems that would climb past a slit's apex or most of a seam's drop, and sleeves already
-    # at their cuff's cap. On the first 400 samples, every fifth: 686 reached, 83 left (session 24).
-    assert reached > 7 * missed, (reached, missed)
+    # The misses: shorter hems that would climb past a slit's apex, and sleeves already at their cuff's cap.
+    assert reached > 8 * missed, (reached, missed)
 
 
 @needs_shared_data

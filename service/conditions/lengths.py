@@ -36,8 +36,8 @@ from .attributes import (
 
 LENGTH_MARGIN = 0.15  # a fitted length lands this share of its class's range inside it (0.05 of the unit past an open end)
 HEM_BAND = 0.15  # a piece's hem: its vertices within this share of its depth from the lowest
-INSERT_RATIO_SPREAD = 0.02  # a godet insert scales to its slit's sides only where they grew alike (to 2%)
-MIN_EDGE_DROP = 0.3  # a shortened piece's edges up from its hem keep this share of their drop at least
+SEAM_MATCH = 0.02  # a scaled godet insert's sides match their slit's to this share, or as well as they were drawn
+MIN_EDGE_DROP = 0.1  # a shortened piece's edges up from its hem keep this share of their drop at least
 FIELDS = ("top_length", "waistband_width", "bottom_length", "sleeve_length", "left_sleeve_length")
 
 
@@ -213,23 +213,29 @@ def _bottom_hem_pieces(spec: Specification) -> tuple[list[str], list[str]]:
 
 
 def _scaled_insert(spec: Specification, document: dict, name: str) -> dict | None:
-    """A godet insert's JSON scaled about its apex so that its sides match the slits they are sewn into, as the slits
-    are in `document` (their hem ends moved). GarmentCode cuts an insert as a fan whose sides are the slit's."""
+    """A godet insert's JSON scaled about its apex (its highest point) so that its sides match the slits they are sewn
+    into, as the slits are in `document` (their hem ends moved), or None where the slit's sides grew unlike. GarmentCode
+    cuts an insert as a fan whose sides are the slit's."""
     from ..pattern.geometry import edge_length_of
     from ..pattern.spec import Panel
 
     insert = spec.pattern.panels[name]
     sewn = [(side.edge, other) for stitch in spec.pattern.stitches
             for side, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel == name]
-    ratios = [edge_length_of(Panel.model_validate(document["pattern"]["panels"][o.panel]), o.edge) / edge_length_of(insert, k)
-              for k, o in sewn if edge_length_of(insert, k) > 0]
-    ends = [set(insert.edges[k].endpoints) for k, _ in sewn]
-    apex = set.intersection(*ends) if ends else set()
-    if not ratios or len(apex) != 1 or max(ratios) - min(ratios) > INSERT_RATIO_SPREAD:
-        return None  # the slit's sides grew unlike: no fan fits both
+    sewn = [(k, o) for k, o in sewn if edge_length_of(insert, k) > 0]
+    if not sewn:
+        return None
+    sides = np.array([edge_length_of(insert, k) for k, _ in sewn])  # (m,) the insert's sewn sides
+    before = np.array([edge_length_of(spec.pattern.panels[o.panel], o.edge) for _, o in sewn]) / sides  # slit / side
+    after = np.array([edge_length_of(Panel.model_validate(document["pattern"]["panels"][o.panel]), o.edge) for _, o in sewn]) / sides
+    scale = float(after.mean())
+    # One scale fits both sides of a slit only as well as they grew alike: the seams may not end worse matched than
+    # they were drawn (or than SEAM_MATCH).
+    if np.abs(after / scale - 1).max() > max(SEAM_MATCH, np.abs(before - 1).max()):
+        return None
     points, edge_curves = panel_points(insert)
-    top = points[apex.pop()]
-    scaled = top + (points - top) * float(np.mean(ratios))
+    top = points[int(np.argmax(points[:len(insert.vertices), 1]))]  # the fan's apex, at the slit's top
+    scaled = top + (points - top) * scale
     return rebuilt_panel(insert, scaled, edge_curves, np.asarray(insert.translation, dtype=np.float64))
 
 
@@ -294,7 +300,7 @@ def _moved_hem(panel, top_edges: list[int], delta: float, also: set[int] = froze
         if (a in hem) != (b in hem):
             low, high = (a, b) if a in hem else (b, a)
             drop = depth[low] - depth[high]
-            if drop <= 0 or drop + delta < MIN_EDGE_DROP * drop:
+            if drop > 0 and drop + delta < MIN_EDGE_DROP * drop:
                 return None
     moved = points.copy()
     if center is None:
