@@ -88,7 +88,7 @@ def test_real_garments_take_every_asked_length_and_stay_valid():
                 missed += not got
                 assert got == (bool(changes) or getattr(drawn, field) == style)
     # The misses: shorter hems that would climb past a slit's apex, and sleeves already at their cuff's cap.
-    assert reached > 8 * missed, (reached, missed)
+    assert reached > 8 * missed, (reached, missed)  # 760 and 89 (session 24)
 
 
 @needs_shared_data
