@@ -46,9 +46,10 @@ def fit_lengths(spec: Specification, asked: GarmentAttributes, body: BodyLengths
     'bottom_length: mid calf -> knee length (-6.1 cm)'). The pattern is returned as given when nothing changed."""
     changes = []
     problems = None
+    shares = length_shares(spec, body) if any(getattr(asked, f) is not None for f in FIELDS) else {}
     for field in FIELDS:
         style = getattr(asked, field)
-        share = length_shares(spec, body).get(field)
+        share = shares.get(field)
         if style is None or share is None:
             continue
         bins = _bins(spec, field)
@@ -72,6 +73,7 @@ def fit_lengths(spec: Specification, asked: GarmentAttributes, body: BodyLengths
                 if not found - problems:
                     changes.append(f"{field}: {before} -> {style} ({delta:+.1f} cm)")
                     spec, problems = moved, found
+                    shares = length_shares(spec, body)  # a hem moved: the lengths read anew
                 break
             delta *= (target - share) / (got - share)  # the length moves linearly with the hem: one secant step
     return spec, changes
@@ -116,9 +118,7 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
             document["pattern"]["panels"][name] = _moved_hem(panels[name], [], delta)
             if document["pattern"]["panels"][name] is None:
                 return None
-        sewn_to_top = {o.panel for stitch in spec.pattern.stitches
-                       for side, o in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel in torso}
-        if any(_is_lower(n) for n in sewn_to_top):  # a band or bottom sewn to the hem moves down with it
+        if any(_is_lower(other.panel) for _, other in _sewn_sides(spec, torso)):  # a band or bottom sewn to the hem moves down with it
             for name in panels:
                 if _is_lower(name):
                     document["pattern"]["panels"][name]["translation"][1] -= delta
@@ -128,9 +128,7 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
             return None
         for name in bands:
             document["pattern"]["panels"][name] = _moved_band_edge(panels[name], delta)
-        sewn_to_band = {o.panel for stitch in spec.pattern.stitches
-                        for side, o in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel in bands}
-        hangs = any(panel_slots.panel_label(n) == "leg" for n in sewn_to_band)
+        hangs = any(panel_slots.panel_label(other.panel) == "leg" for _, other in _sewn_sides(spec, bands))
         for name in panels if hangs else ():  # a bottom sewn to the band moves down with its lower edge
             if panel_slots.panel_label(name) == "leg":
                 document["pattern"]["panels"][name]["translation"][1] -= delta
@@ -169,6 +167,23 @@ def _lengthened(spec: Specification, field: str, delta: float) -> Specification 
     return Specification.model_validate(document)
 
 
+def _moving_points(panel, edge_curves, count: int, vertices: set[int]) -> np.ndarray:
+    """(count,) bool over `grading.panel_points`' rows: the given vertices, and the curve points of every edge between
+    two of them (a hem's own curve moves with its ends; a seam from the hem up keeps its control points)."""
+    moving = np.zeros(count, dtype=bool)
+    moving[list(vertices)] = True
+    for index, _, row in edge_curves:
+        if set(panel.edges[index].endpoints) <= vertices:
+            moving[row:row + (2 if panel.edges[index].curvature.type == curves.CUBIC else 1)] = True
+    return moving
+
+
+def _sewn_sides(spec: Specification, names) -> list:
+    """(stitch side on one of the panels `names`, the side it is sewn to) for every stitch that has one."""
+    return [(side, other) for stitch in spec.pattern.stitches
+            for side, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel in names]
+
+
 def _is_lower(name: str) -> bool:
     return name.startswith("wb_") or panel_slots.panel_label(name) == "leg"
 
@@ -180,11 +195,7 @@ def _moved_band_edge(panel, delta: float) -> dict:
     count = len(panel.vertices)
     y = points[:count, 1]
     lower = set(np.flatnonzero(y < 0.5 * (y.min() + y.max())).tolist())
-    moving = np.zeros(len(points), dtype=bool)
-    moving[list(lower)] = True
-    for index, _, row in edge_curves:
-        if set(panel.edges[index].endpoints) <= lower:
-            moving[row:row + (2 if panel.edges[index].curvature.type == curves.CUBIC else 1)] = True
+    moving = _moving_points(panel, edge_curves, len(points), lower)
     moved = points.copy()
     moved[moving, 1] -= delta
     return rebuilt_panel(panel, moved, edge_curves, np.asarray(panel.translation, dtype=np.float64))
@@ -220,9 +231,7 @@ def _scaled_insert(spec: Specification, document: dict, name: str) -> dict | Non
     from ..pattern.spec import Panel
 
     insert = spec.pattern.panels[name]
-    sewn = [(side.edge, other) for stitch in spec.pattern.stitches
-            for side, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0])) if side.panel == name]
-    sewn = [(k, o) for k, o in sewn if edge_length_of(insert, k) > 0]
+    sewn = [(side.edge, other) for side, other in _sewn_sides(spec, [name]) if edge_length_of(insert, side.edge) > 0]
     if not sewn:
         return None
     sides = np.array([edge_length_of(insert, k) for k, _ in sewn])  # (m,) the insert's sewn sides
@@ -244,10 +253,8 @@ def _top_edges(spec: Specification, name: str) -> list[int]:
     labelled as the waist."""
     panel = spec.pattern.panels[name]
     tops = {k for k, edge in enumerate(panel.edges) if edge.label == "lower_interface"}
-    for stitch in spec.pattern.stitches:
-        for this, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0])):
-            if this.panel == name and (panel_slots.panel_label(other.panel) != "leg" or _is_above(other.panel, name)):
-                tops.add(this.edge)
+    tops |= {side.edge for side, other in _sewn_sides(spec, [name])
+             if panel_slots.panel_label(other.panel) != "leg" or _is_above(other.panel, name)}
     return sorted(tops)
 
 
@@ -262,8 +269,7 @@ def _is_above(other: str, name: str) -> bool:
 def _slit_ends(spec: Specification, name: str, inserts: list[str]) -> set[int]:
     """The hem ends of a godet skirt panel's slits: the vertices of its edges sewn to inserts, but their apexes."""
     panel = spec.pattern.panels[name]
-    edges = [side.edge for stitch in spec.pattern.stitches for side, other in ((stitch[0], stitch[1]), (stitch[1], stitch[0]))
-             if side.panel == name and other.panel in inserts]
+    edges = [side.edge for side, other in _sewn_sides(spec, [name]) if other.panel in inserts]
     ends = [v for k in edges for v in panel.edges[k].endpoints]
     apexes = {v for v in ends if ends.count(v) > 1}  # the two sides of a slit meet at its apex
     return set(ends) - apexes
@@ -287,12 +293,7 @@ def _moved_hem(panel, top_edges: list[int], delta: float, also: set[int] = froze
     on_top = {v for e in tops for v in e.endpoints}
     lowest, highest = depth[:len(vertices)].max(), depth[:len(vertices)].min()
     hem = {v for v in range(len(vertices)) if v not in on_top and depth[v] >= lowest - HEM_BAND * (lowest - highest)} | set(also)
-    moving = np.zeros(len(points), dtype=bool)
-    moving[list(hem)] = True
-    for index, _, row in edge_curves:  # a curve between two hem vertices (the hem itself) moves with them
-        if set(panel.edges[index].endpoints) <= hem:
-            count = 1 if panel.edges[index].curvature.type != curves.CUBIC else 2
-            moving[row:row + count] = True
+    moving = _moving_points(panel, edge_curves, len(points), hem)
     # A shorter hem may not climb past the vertices above it (a slit's apex, a hip corner): every edge from a hem
     # vertex up to one that stays keeps at least MIN_EDGE_DROP of its drop.
     for edge in panel.edges if delta < 0 else ():
@@ -317,8 +318,7 @@ def _moved_sleeve_end(spec: Specification, name: str, side: str, delta: float) -
     from the armhole, the edges sewn to the bodice, to the opening."""
     panel = spec.pattern.panels[name]
     torso = {f"{side}_ftorso", f"{side}_btorso"}
-    armhole = {s.edge for stitch in spec.pattern.stitches for s, o in ((stitch[0], stitch[1]), (stitch[1], stitch[0]))
-               if s.panel == name and o.panel in torso}
+    armhole = {s.edge for s, other in _sewn_sides(spec, [name]) if other.panel in torso}
     if not armhole:
         return None
     points, edge_curves = panel_points(panel)
@@ -328,13 +328,7 @@ def _moved_sleeve_end(spec: Specification, name: str, side: str, delta: float) -
     low, high = x.min(), x.max()
     band = HEM_BAND * (high - low)
     far = x <= low + band if direction < 0 else x >= high - band
-    moving = np.zeros(len(points), dtype=bool)
-    moving[:len(x)] = far
-    ends = set(np.flatnonzero(far).tolist())
-    for index, _, row in edge_curves:
-        if set(panel.edges[index].endpoints) <= ends:
-            count = 1 if panel.edges[index].curvature.type != curves.CUBIC else 2
-            moving[row:row + count] = True
+    moving = _moving_points(panel, edge_curves, len(points), set(np.flatnonzero(far).tolist()))
     moved = points.copy()
     moved[moving, 0] += direction * delta
     return rebuilt_panel(panel, moved, edge_curves, np.asarray(panel.translation, dtype=np.float64)), direction

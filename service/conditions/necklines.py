@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..pattern import curves
+from ..pattern.geometry import polygon_area
 from ..pattern.placement import euler_to_matrix
 from ..pattern.spec import Specification, parse_specification, specification_to_dict
 from ..pattern.validation import validate_specification
@@ -145,9 +146,7 @@ def _reshaped(document: dict, name: str, label: str, style: str) -> dict | None:
 
 def _interior_sign(vertices: np.ndarray, edges: list[dict]) -> float:
     """+1 where the panel lies to the left of its edges (a counterclockwise outline), -1 to the right."""
-    loop = vertices[[e["endpoints"][0] for e in edges]]  # (m, 2)
-    area = 0.5 * float(np.sum(loop[:, 0] * np.roll(loop[:, 1], -1) - np.roll(loop[:, 0], -1) * loop[:, 1]))
-    return 1.0 if area > 0 else -1.0
+    return 1.0 if polygon_area(vertices[[e["endpoints"][0] for e in edges]]) > 0 else -1.0
 
 
 def _one_edge_curvature(frame: _Frame, start: np.ndarray, end: np.ndarray, style: str, interior: float):
