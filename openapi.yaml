@@ -26,7 +26,20 @@ paths:
         Send multipart/form-data (sketches as files, `body` as JSON text) or application/json
         (sketches in
 
-        base64). Every input is checked before the generator runs.'
+        base64). Every input is checked before the generator runs.
+
+
+        The returned pattern is the garment asked for: the parts the prompt names
+        or rules out ("sleeveless", "a hood",
+
+        "banded cuffs", "a pencil skirt") are there or absent, and the necklines and
+        lengths it names (V, round, scoop,
+
+        curved, wavy, square or trapezoid necklines; skirt, trouser, sleeve, shirt
+        and waistband lengths) are drawn so,
+
+        on the wearer''s body. Without a prompt, the lengths are those the sketch
+        reader reads off the drawing.'
       operationId: generate_generate_post
       security:
       - APIKeyHeader: []
