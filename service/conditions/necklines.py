@@ -134,7 +134,8 @@ def _reshaped(document: dict, name: str, label: str, style: str) -> dict | None:
     edge = panel["edges"][ks[0]]
     vertices = np.asarray(panel["vertices"], dtype=np.float64)
     start, end = vertices[edge["endpoints"][0]], vertices[edge["endpoints"][1]]
-    curvature = _one_edge_curvature(frame, start, end, style, _interior_sign(vertices, panel["edges"]))
+    below_shoulder = frame.local(np.array([S[0], C[1]]))  # the square neckline's corner: a curved one's control
+    curvature = _one_edge_curvature(frame, start, end, style, _interior_sign(vertices, panel["edges"]), below_shoulder)
     if curvature is False:
         return None
     edge.pop("curvature", None)
@@ -149,10 +150,12 @@ def _interior_sign(vertices: np.ndarray, edges: list[dict]) -> float:
     return 1.0 if polygon_area(vertices[[e["endpoints"][0] for e in edges]]) > 0 else -1.0
 
 
-def _one_edge_curvature(frame: _Frame, start: np.ndarray, end: np.ndarray, style: str, interior: float):
+def _one_edge_curvature(frame: _Frame, start: np.ndarray, end: np.ndarray, style: str, interior: float,
+                        below_shoulder: np.ndarray | None):
     """The curvature dict of a one-edge neckline from start to end (panel points), None for a straight one, or
     False where the shape cannot be drawn. A curved neckline bulges into the panel: it opens the neck wider than
-    the V between the same points."""
+    the V between the same points. `below_shoulder`: the panel point below the shoulder end at the centre front's
+    height (None where the panel is edge-on), a curved neckline's control point."""
     if style == "V":
         return None
     chord = end - start
@@ -178,11 +181,9 @@ def _one_edge_curvature(frame: _Frame, start: np.ndarray, end: np.ndarray, style
                 return {"type": "circle", "params": [float(radius), 0, int(bulge_right)]}
         return False
     if style == "curved":
-        shoulder, front = (start, end) if abs(frame.world(start)[0]) > abs(frame.world(end)[0]) else (end, start)
-        corner = frame.local(np.array([frame.world(shoulder)[0], frame.world(front)[1]]))
-        if corner is None:
+        if below_shoulder is None:
             return False
-        control = curves.absolute_to_relative(start, end, corner[None])[0]
+        control = curves.absolute_to_relative(start, end, below_shoulder[None])[0]
         if np.sign(control[1]) != interior:
             return False
         return {"type": "quadratic", "params": [control.tolist()]}
