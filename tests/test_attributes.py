@@ -20,6 +20,7 @@ from service.conditions.attributes import (
     attribute_agreement,
     design_attributes,
     length_class,
+    parts_drawn_otherwise,
     pattern_attributes,
 )
 from service.pattern import curves
@@ -353,3 +354,13 @@ def test_no_real_garment_fills_a_slot_its_description_or_captions_leave_empty():
             assert not (empty & truth).any() and not (filled & ~truth).any(), (sample.sample_id, attributes.known())
             fixed.append((empty | filled).mean())
     assert np.mean(fixed) > 0.5  # the rules fix most slots, not none
+
+
+def test_a_named_waistband_drawn_as_another_kind_or_left_out_is_a_part_drawn_otherwise():
+    straight = GarmentAttributes(waistband="straight")
+    assert parts_drawn_otherwise(straight, GarmentAttributes(waistband="fitted")) == ["waistband"]
+    assert parts_drawn_otherwise(straight, GarmentAttributes(waistband="none")) == ["waistband"]
+    assert parts_drawn_otherwise(straight, GarmentAttributes(waistband="straight", hood=True)) == []
+    assert parts_drawn_otherwise(GarmentAttributes(hood=True), GarmentAttributes(waistband="fitted")) == []  # not named: free
+    # A circle skirt cut to the waist has no band: read as none, it is what "no waistband" asks.
+    assert parts_drawn_otherwise(GarmentAttributes(waistband="none"), pattern_attributes(parse_specification(circle_skirt_document(0.45)))) == []

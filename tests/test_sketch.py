@@ -7,8 +7,8 @@ import pytest
 from PIL import Image, ImageDraw
 
 from service.conditions.sketch import (
-    LOOKS, SKETCH_SIZE, SketchError, StrokeStyle, draped_views, draw_sketch, preprocess_sketch, projected_views, random_style,
-    sketch_input,
+    LOOKS, SKETCH_SIZE, SketchError, StrokeStyle, clean_drawings, draped_views, draw_sketch, preprocess_sketch, projected_views,
+    random_style, sketch_input,
 )
 
 
@@ -150,3 +150,9 @@ def test_sleeves_are_drawn_over_the_bodice_in_both_views():
     # Without marks, the painter's order is by depth alone: the sleeve lies between the two bodice panels.
     plain = _views([(front_bodice, []), (sleeve, []), (back_bodice, [])])
     assert [float(p.outline[:, 1].min()) for p in plain["front"]] == [20.0, 0.0, 10.0]
+
+
+def test_clean_drawings_are_the_preprocessed_clean_line_drawings_of_both_views(skirt_spec):
+    drawings = clean_drawings(skirt_spec)
+    for view in ("front", "back"):
+        np.testing.assert_array_equal(drawings[view], sketch_input(skirt_spec, view, StrokeStyle()))

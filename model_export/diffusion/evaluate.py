@@ -20,7 +20,7 @@ from model_export.dataset import CAPTIONS_PER_SAMPLE, sample_body, sample_design
 from service.conditions.attributes import BodyLengths, GarmentAttributes, attribute_agreement, design_attributes, pattern_attributes
 from service.conditions.body import complete_measurements
 from service.conditions.captions import caption_variants, prompt_attributes
-from service.conditions.sketch import StrokeStyle, draped_views, draw_outlines, preprocess_sketch
+from service.conditions.sketch import clean_drawings
 from service.inference.pipeline import GenerationFailed, GenerationRequest, PatternGenerator
 from service.pattern.metrics import ReconstructionScores
 
@@ -37,9 +37,8 @@ def sample_request(sample: Sample, conditions: tuple[str, ...], seed: int, steps
         prompt = captions[int(sample_rng(sample.sample_id, 1, "eval-pick").integers(len(captions)))]
     front = back = None
     if "sketch" in conditions:
-        views = draped_views(spec, sample_body(sample))
-        front = preprocess_sketch(draw_outlines(views["front"], StrokeStyle(width_px=2.0)))
-        back = preprocess_sketch(draw_outlines(views["back"], StrokeStyle(width_px=2.0)))
+        drawings = clean_drawings(spec, sample_body(sample))
+        front, back = drawings["front"], drawings["back"]
     body = sample_body(sample) if "body" in conditions else {}
     request = GenerationRequest(prompt=prompt, sketch_front=front, sketch_back=back, body=body, seed=seed, steps=steps, guidance=guidance)
     return request, attributes

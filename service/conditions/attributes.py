@@ -859,6 +859,18 @@ def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> li
     return [name for name in DEFINING_PROPERTIES if name in asked and got.get(name) != asked[name]]
 
 
+# Parts a prompt names whose kind the pipeline redraws for, besides the defining properties: "a straight waistband"
+# drawn fitted is the wrong band (GarmentCode's StraightWB and FittedWB are different panels, cut and sewn
+# otherwise). On validation [30:268], text + sketch + body, a prompt named the band's kind in 107 of 238 requests and
+# the first draw had the other kind in 21; a later draw had the asked one in 18 of them (docs/results.md, session 25).
+NAMED_PARTS = ("waistband",)
+
+
+def parts_drawn_otherwise(requested: GarmentAttributes, found: GarmentAttributes) -> list[str]:
+    """The `NAMED_PARTS` that `requested` names and `found` reads otherwise (a fitted band for a straight one, or none)."""
+    return [name for name in NAMED_PARTS if getattr(requested, name) is not None and getattr(found, name) != getattr(requested, name)]
+
+
 def recognition_properties(a: GarmentAttributes) -> dict[str, Any]:
     """The four properties a sketch-recognition check scores: kind, sleeves or not, hood or not (unknown counts as
     none), and what is seen below the waist: "pants", "skirt", None (nothing: a top) or "unknown" (it could not be

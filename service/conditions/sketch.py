@@ -492,3 +492,11 @@ def sketch_input(spec: Specification, view: str, style: StrokeStyle | None = Non
                  body: Mapping[str, float] | None = None) -> np.ndarray:
     """The model input (SKETCH_SIZE, SKETCH_SIZE) of one drawing of the pattern as worn: draw, then preprocess."""
     return preprocess_sketch(draw_sketch(spec, view, style, rng, body=body))
+
+
+def clean_drawings(spec: Specification, body: Mapping[str, float] | None = None) -> dict[str, np.ndarray]:
+    """The model inputs (SKETCH_SIZE, SKETCH_SIZE) of the clean line drawings of both views, from one drape: the
+    drawings the evaluation asks for a sample with."""
+    views = draped_views(spec, body)
+    return {view: preprocess_sketch(draw_outlines(views[view], StrokeStyle())) for view in SKETCH_VIEWS}
+

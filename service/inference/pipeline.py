@@ -342,13 +342,14 @@ class PatternGenerator:
         body = complete_measurements(request.body)
         lengths = BodyLengths.from_measurements(body)
         graded_to = body if self.grades_bodies and request.grade and request.body else None
-        best: list = [None] * request.num_samples  # (contradictions, spec) of each sample's best valid draw
+        best: list = [None] * request.num_samples  # (misses, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
         sure = self.sure_slots(request)  # read once, whatever the attempts
         empty = None if sure is None else sure[0]
         # A draw that leaves one of these empty misses a part of the sketch (a check, like the attributes').
         filled = None if sure is None or not self.check_attributes else sure[1]
         text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
+        named = bool((request.prompt or "").strip())  # the prompt is the user's: the parts it names are checked too
         for attempt in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
             if not pending:
@@ -365,7 +366,8 @@ class PatternGenerator:
                     spec, _ = shape_necklines(spec, as_asked)
                     spec, _ = fit_lengths(spec, as_asked, lengths)
                 # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
-                misses = _contradiction_count(requested, spec, lengths) + int(came_apart) + _slots_left_empty(filled, spec)
+                misses = (_contradiction_count(requested, spec, lengths, named_parts=named) + int(came_apart)
+                          + _slots_left_empty(filled, spec))
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, spec)
         if any(b is None for b in best):
@@ -475,17 +477,19 @@ def _slots_left_empty(filled: np.ndarray | None, spec) -> int:
     return 0 if filled is None else int((filled & ~occupied_slots(spec.pattern.panels)).sum())
 
 
-def _contradiction_count(requested, spec, lengths) -> int:
-    """How many defining properties of the asked-for garment the pattern contradicts (0 when nothing was asked)."""
-    from ..conditions.attributes import DEFINING_PROPERTIES, contradictions, pattern_attributes
+def _contradiction_count(requested, spec, lengths, named_parts: bool = False) -> int:
+    """How many defining properties of the asked-for garment the pattern contradicts (0 when nothing was asked), and
+    with `named_parts` (the user's own prompt, not the sketch reader's reading) how many of the parts it names it
+    draws otherwise (`attributes.parts_drawn_otherwise`: a fitted waistband for a straight one)."""
+    from ..conditions.attributes import DEFINING_PROPERTIES, NAMED_PARTS, contradictions, parts_drawn_otherwise, pattern_attributes
 
     if requested is None:
         return 0
     try:
         found = pattern_attributes(spec, lengths, decoded=True)
     except Exception:  # noqa: BLE001 - the reading is rules over geometry; a pattern it cannot read is a miss, not a failed request
-        return len(DEFINING_PROPERTIES)
-    return len(contradictions(requested, found))
+        return len(DEFINING_PROPERTIES) + (len(NAMED_PARTS) if named_parts else 0)
+    return len(contradictions(requested, found)) + (len(parts_drawn_otherwise(requested, found)) if named_parts else 0)
 
 
 def check_request(request: GenerationRequest) -> None:
