@@ -32,14 +32,17 @@ paths:
         The returned pattern is the garment asked for: the parts the prompt names
         or rules out ("sleeveless", "a hood",
 
-        "banded cuffs", "a pencil skirt") are there or absent, and the necklines and
-        lengths it names (V, round, scoop,
+        "banded cuffs", "a pencil skirt") are there or absent, a draw with another
+        kind of waistband or skirt than it
 
-        curved, wavy, square or trapezoid necklines; skirt, trouser, sleeve, shirt
-        and waistband lengths) are drawn so,
+        names ("a straight waistband", "a godet skirt") is redrawn, and the necklines
+        and lengths it names (V, round,
 
-        on the wearer''s body. Without a prompt, the lengths are those the sketch
-        reader reads off the drawing.'
+        scoop, curved, wavy, square or trapezoid necklines; skirt, trouser, sleeve,
+        shirt and waistband lengths) are drawn
+
+        so, on the wearer''s body. Without a prompt, the lengths are those
+        the sketch reader reads off the drawing.'
       operationId: generate_generate_post
       security:
       - APIKeyHeader: []

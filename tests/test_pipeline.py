@@ -118,6 +118,33 @@ def test_the_parts_a_prompt_names_are_checked_but_not_those_the_sketch_reader_re
     assert named and not any(named)
 
 
+def test_a_draw_with_another_waistband_than_the_prompt_names_is_redrawn(generators, monkeypatch):
+    from service.conditions import attributes
+    from service.inference.pipeline import MAX_GENERATION_ATTEMPTS
+
+    checked, _ = generators
+    read = attributes.pattern_attributes
+
+    def fitted_band(spec, lengths=None, decoded=False):  # every draw read as the skirt asked for, on a fitted band
+        return dataclasses.replace(read(spec, lengths, decoded=decoded), kind="skirt", bottom="straight skirt", waistband="fitted")
+
+    monkeypatch.setattr(attributes, "pattern_attributes", fitted_band)
+    monkeypatch.setattr(checked, "sure_slots", lambda request: None)
+    attempts = []
+    original = checked.sample_latents
+
+    def counting(feeds, request, indices, tries, guidance, empty=None):
+        attempts.append(tries[0])
+        return original(feeds, request, indices, tries, guidance, empty)
+
+    monkeypatch.setattr(checked, "sample_latents", counting)
+    checked.generate(GenerationRequest(prompt="a straight skirt with a straight waistband", seed=0, steps=4))
+    assert attempts == list(range(MAX_GENERATION_ATTEMPTS))  # the band is never the one named: every attempt is drawn
+    attempts.clear()
+    checked.generate(GenerationRequest(prompt="a straight skirt with a fitted waistband", seed=0, steps=4))
+    assert attempts == [0]
+
+
 class LinearDenoiser:
     """v = W x + the feeds' condition value, so that each pass's prediction differs and guidance can be checked by hand."""
 

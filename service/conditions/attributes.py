@@ -859,11 +859,15 @@ def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> li
     return [name for name in DEFINING_PROPERTIES if name in asked and got.get(name) != asked[name]]
 
 
-# Parts a prompt names whose kind the pipeline redraws for, besides the defining properties: "a straight waistband"
-# drawn fitted is the wrong band (GarmentCode's StraightWB and FittedWB are different panels, cut and sewn
-# otherwise). On validation [30:268], text + sketch + body, a prompt named the band's kind in 107 of 238 requests and
-# the first draw had the other kind in 21; a later draw had the asked one in 18 of them (docs/results.md, session 25).
-NAMED_PARTS = ("waistband",)
+# Parts a prompt names whose kind the pipeline redraws for, besides the defining properties (a skirt for "pants"):
+# - the waistband: "a straight waistband" drawn fitted is the wrong band. GarmentCode's StraightWB and FittedWB are
+#   different panels, with their edges in another order, so every seam to the band is numbered otherwise;
+# - the bottom: "a godet skirt" drawn as a pencil skirt is another garment.
+# On validation [30:268], text + sketch + body, seeds 0 and 1: the waistband read as named in 72-77% of draws before,
+# 94-95% after; the bottom in 90% before, 98-99% after; Stitch Acc +2.0 and +1.0 points (docs/results.md, session 25).
+# Redrawing for an asymmetry, a slit, a neckline or a hem length gained 0.6 points of attribute accuracy at most, and
+# cost Panel Acc, Stitch Acc or Panel L2: necklines and hem lengths are drawn in instead (`necklines`, `lengths`).
+NAMED_PARTS = ("waistband", "bottom")
 
 
 def parts_drawn_otherwise(requested: GarmentAttributes, found: GarmentAttributes) -> list[str]:

@@ -39,9 +39,10 @@ async def generate(preview: Annotated[PreviewOptions, Depends(preview_options)],
     base64). Every input is checked before the generator runs.
 
     The returned pattern is the garment asked for: the parts the prompt names or rules out ("sleeveless", "a hood",
-    "banded cuffs", "a pencil skirt") are there or absent, and the necklines and lengths it names (V, round, scoop,
-    curved, wavy, square or trapezoid necklines; skirt, trouser, sleeve, shirt and waistband lengths) are drawn so,
-    on the wearer's body. Without a prompt, the lengths are those the sketch reader reads off the drawing.
+    "banded cuffs", "a pencil skirt") are there or absent, a draw with another kind of waistband or skirt than it
+    names ("a straight waistband", "a godet skirt") is redrawn, and the necklines and lengths it names (V, round,
+    scoop, curved, wavy, square or trapezoid necklines; skirt, trouser, sleeve, shirt and waistband lengths) are drawn
+    so, on the wearer's body. Without a prompt, the lengths are those the sketch reader reads off the drawing.
     """
     generator = models.require_generator()
     content = await admission.run(deadline, generate_content, generator, inputs, preview)
