@@ -863,8 +863,9 @@ def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> li
 # - the waistband: "a straight waistband" drawn fitted is the wrong band. GarmentCode's StraightWB and FittedWB are
 #   different panels, with their edges in another order, so every seam to the band is numbered otherwise;
 # - the bottom: "a godet skirt" drawn as a pencil skirt is another garment.
-# On validation [30:268], text + sketch + body, seeds 0 and 1: the waistband read as named in 72-77% of draws before,
-# 94-95% after; the bottom in 90% before, 98-99% after; Stitch Acc +2.0 and +1.0 points (docs/results.md, session 25).
+# On validation [30:268], seed 0, the waistband reads as named in 80% of patterns before and 95% after (text + sketch +
+# body; text + body: 78 -> 96%), the bottom in 93 -> 98%; over two seeds and both, Stitch Acc gains 1.0-2.1 points
+# (docs/results.md, session 25).
 # Redrawing for an asymmetry, a slit, a neckline or a hem length gained 0.6 points of attribute accuracy at most, and
 # cost Panel Acc, Stitch Acc or Panel L2: necklines and hem lengths are drawn in instead (`necklines`, `lengths`).
 NAMED_PARTS = ("waistband", "bottom")
