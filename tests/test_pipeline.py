@@ -88,7 +88,7 @@ def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypat
 
     monkeypatch.setattr(checked, "sample_latents", spy)
     # Every draw is counted as not the garment asked for, so all attempts run whatever the installed generator draws.
-    monkeypatch.setattr(pipeline_module, "_contradiction_count", lambda requested, spec, lengths, named_parts=False: 1)
+    monkeypatch.setattr(pipeline_module, "_contradiction_count", lambda requested, spec, lengths, named_parts=False: (1, 0))
     checked.generate(GenerationRequest(prompt="a hip-length shirt with long sleeves and a hood", sketch_front=sketch, seed=0, steps=4))
     assert [a for a, _ in seen] == list(range(len(seen))) and len(seen) > TEXT_ONLY_FROM_ATTEMPT
     assert all(present == (1.0 if attempt < TEXT_ONLY_FROM_ATTEMPT else 0.0) for attempt, present in seen)
@@ -120,7 +120,7 @@ def test_the_parts_a_prompt_names_are_checked_but_not_those_the_sketch_reader_re
 
 def test_a_draw_with_another_waistband_than_the_prompt_names_is_redrawn(generators, monkeypatch):
     from service.conditions import attributes
-    from service.inference.pipeline import MAX_GENERATION_ATTEMPTS
+    from service.inference.pipeline import NAMED_PART_DRAWS
 
     checked, _ = generators
     read = attributes.pattern_attributes
@@ -139,7 +139,7 @@ def test_a_draw_with_another_waistband_than_the_prompt_names_is_redrawn(generato
 
     monkeypatch.setattr(checked, "sample_latents", counting)
     checked.generate(GenerationRequest(prompt="a straight skirt with a straight waistband", seed=0, steps=4))
-    assert attempts == list(range(MAX_GENERATION_ATTEMPTS))  # the band is never the one named: every attempt is drawn
+    assert attempts == list(range(NAMED_PART_DRAWS))  # the band is never the one named: redrawn, to the named parts' limit
     attempts.clear()
     checked.generate(GenerationRequest(prompt="a straight skirt with a fitted waistband", seed=0, steps=4))
     assert attempts == [0]

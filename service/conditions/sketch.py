@@ -499,4 +499,3 @@ def clean_drawings(spec: Specification, body: Mapping[str, float] | None = None)
     drawings the evaluation asks for a sample with."""
     views = draped_views(spec, body)
     return {view: preprocess_sketch(draw_outlines(views[view], StrokeStyle())) for view in SKETCH_VIEWS}
-

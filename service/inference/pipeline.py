@@ -55,6 +55,12 @@ MAX_GENERATION_ATTEMPTS = 6
 # were dropped a quarter of the time) and the prompt alone is followed: a sketch whose draws keep missing the
 # garment it shows pulls the denoiser off it, while the prompt, the user's or the sketch reader's, names it.
 TEXT_ONLY_FROM_ATTEMPT = 3
+# A sample whose best draw misses only parts the prompt names (`attributes.NAMED_PARTS`: a fitted band for "a straight
+# waistband") gets this many draws at most; the wrong garment, up to MAX_GENERATION_ATTEMPTS. On validation [30:110],
+# text + sketch + body, redrawing for them up to 6 draws took a request's mean time from 457 to 607 ms and its p90 from
+# 991 to 1,504 ms; up to 3 draws, 453 and 979 ms, for about two thirds of the Stitch Acc and attribute accuracy gained
+# (docs/results.md, session 25).
+NAMED_PART_DRAWS = 3
 
 
 def without_sketch(feeds: tuple[dict[str, np.ndarray], dict[str, np.ndarray]]) -> tuple[dict, dict]:
@@ -342,7 +348,7 @@ class PatternGenerator:
         body = complete_measurements(request.body)
         lengths = BodyLengths.from_measurements(body)
         graded_to = body if self.grades_bodies and request.grade and request.body else None
-        best: list = [None] * request.num_samples  # (misses, spec) of each sample's best valid draw
+        best: list = [None] * request.num_samples  # (misses, of them named parts, spec) of each sample's best valid draw
         feeds = self.condition_feeds(request, prompt)  # the conditions are encoded once, whatever the attempts
         sure = self.sure_slots(request)  # read once, whatever the attempts
         empty = None if sure is None else sure[0]
@@ -351,7 +357,7 @@ class PatternGenerator:
         text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
         named = bool((request.prompt or "").strip())  # the prompt is the user's: the parts it names are checked too
         for attempt in range(MAX_GENERATION_ATTEMPTS):
-            pending = [i for i, b in enumerate(best) if b is None or b[0] > 0]
+            pending = [i for i, b in enumerate(best) if b is None or b[0] > b[1] or (b[0] > 0 and attempt < NAMED_PART_DRAWS)]
             if not pending:
                 break
             # Noise is fixed by (seed, sample index, attempt): sample i keeps its own stream.
@@ -366,13 +372,13 @@ class PatternGenerator:
                     spec, _ = shape_necklines(spec, as_asked)
                     spec, _ = fit_lengths(spec, as_asked, lengths)
                 # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
-                misses = (_contradiction_count(requested, spec, lengths, named_parts=named) + int(came_apart)
-                          + _slots_left_empty(filled, spec))
+                contradicted, parts = _contradiction_count(requested, spec, lengths, named_parts=named)
+                misses = contradicted + parts + int(came_apart) + _slots_left_empty(filled, spec)
                 if best[i] is None or misses < best[i][0]:
-                    best[i] = (misses, spec)
+                    best[i] = (misses, parts, spec)
         if any(b is None for b in best):
             raise GenerationFailed(f"no valid pattern in {MAX_GENERATION_ATTEMPTS} attempts for seed {request.seed}; try another seed")
-        return [spec for _, spec in best]
+        return [spec for _, _, spec in best]
 
     def first_draws(self, request: GenerationRequest) -> list:
         """The decoded first draw of each sample (`DecodedPattern`: repaired, validated and made one piece, its
@@ -477,19 +483,19 @@ def _slots_left_empty(filled: np.ndarray | None, spec) -> int:
     return 0 if filled is None else int((filled & ~occupied_slots(spec.pattern.panels)).sum())
 
 
-def _contradiction_count(requested, spec, lengths, named_parts: bool = False) -> int:
-    """How many defining properties of the asked-for garment the pattern contradicts (0 when nothing was asked), and
-    with `named_parts` (the user's own prompt, not the sketch reader's reading) how many of the parts it names it
-    draws otherwise (`attributes.parts_drawn_otherwise`: a fitted waistband for a straight one)."""
+def _contradiction_count(requested, spec, lengths, named_parts: bool = False) -> tuple[int, int]:
+    """(how many defining properties of the asked-for garment the pattern contradicts, and with `named_parts` (the
+    user's own prompt, not the sketch reader's reading) how many of the parts it names it draws otherwise:
+    `attributes.parts_drawn_otherwise`, a fitted waistband for a straight one); (0, 0) when nothing was asked."""
     from ..conditions.attributes import DEFINING_PROPERTIES, NAMED_PARTS, contradictions, parts_drawn_otherwise, pattern_attributes
 
     if requested is None:
-        return 0
+        return 0, 0
     try:
         found = pattern_attributes(spec, lengths, decoded=True)
     except Exception:  # noqa: BLE001 - the reading is rules over geometry; a pattern it cannot read is a miss, not a failed request
-        return len(DEFINING_PROPERTIES) + (len(NAMED_PARTS) if named_parts else 0)
-    return len(contradictions(requested, found)) + (len(parts_drawn_otherwise(requested, found)) if named_parts else 0)
+        return len(DEFINING_PROPERTIES), len(NAMED_PARTS) if named_parts else 0
+    return len(contradictions(requested, found)), len(parts_drawn_otherwise(requested, found)) if named_parts else 0
 
 
 def check_request(request: GenerationRequest) -> None:
