@@ -964,7 +964,7 @@ components:
           title: Steps
           type: integer
         guidance:
-          default: 3.0
+          default: 2.5
           description: classifier-free guidance scale; with a sketch and no prompt, the guidance toward the sketch is 2.33 times this
           maximum: 20.0
           minimum: 0.0
@@ -1038,7 +1038,7 @@ components:
           title: Steps
           type: integer
         guidance:
-          default: 3.0
+          default: 2.5
           description: classifier-free guidance scale; with a sketch and no prompt, the guidance toward the sketch is 2.33 times this
           maximum: 20.0
           minimum: 0.0

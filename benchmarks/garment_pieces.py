@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT))
 from model_export.data import find_samples, split_samples  # noqa: E402
 from model_export.diffusion.evaluate import sample_request  # noqa: E402
 from service.inference.models import MODEL_DIR  # noqa: E402
-from service.inference.pipeline import GenerationFailed, PatternGenerator  # noqa: E402
+from service.inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS, GenerationFailed, PatternGenerator  # noqa: E402
 from service.pattern.geometry import garment_pieces  # noqa: E402
 
 
@@ -45,7 +45,7 @@ def main() -> int:
     served_apart = failed = 0
     start = time.perf_counter()
     for sample in samples:
-        request, _ = sample_request(sample, conditions, seed=0, steps=12, guidance=3.0)
+        request, _ = sample_request(sample, conditions, seed=0, steps=DEFAULT_STEPS, guidance=DEFAULT_GUIDANCE)
         draw = generator.first_draws(request)[0]
         if not draw.valid:
             invalid += 1

@@ -1,6 +1,6 @@
 """Benchmark: generation of one pattern on this machine's CPU cores, as the service runs it.
 
-    python benchmarks/generate_speed.py [--steps 12] [--guidance 3] [--repeats 20] [--threads T] [--sketch | --sketch-only] [--body]
+    python benchmarks/generate_speed.py [--steps 12] [--guidance 2.5] [--repeats 20] [--threads T] [--sketch | --sketch-only] [--body]
 
 Prints, median and p90 over the prompts: the text encoder, the whole sampler (all steps, guidance batched; with
 `--sketch-only`, the sketch read into a prompt and the guidance composed: three passes),
@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from service.conditions.body import sample_bodies  # noqa: E402
-from service.inference.pipeline import GenerationRequest, PatternGenerator  # noqa: E402
+from service.inference.pipeline import DEFAULT_GUIDANCE, GenerationRequest, PatternGenerator  # noqa: E402
 
 PROMPTS = [
     "a fitted t-shirt with short sleeves",
@@ -40,7 +40,7 @@ def percentile(values: list[float], q: float) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=12)
-    parser.add_argument("--guidance", type=float, default=3.0)
+    parser.add_argument("--guidance", type=float, default=DEFAULT_GUIDANCE)
     parser.add_argument("--repeats", type=int, default=20)
     parser.add_argument("--threads", type=int, default=None)
     parser.add_argument("--sketch", action="store_true", help="also give a sketch (exercises the fusion inputs)")

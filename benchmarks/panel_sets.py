@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT))
 from model_export.data import find_samples, split_samples  # noqa: E402
 from model_export.diffusion.evaluate import evaluate_generation, format_generation_metrics, sample_request  # noqa: E402
 from service.inference.models import MODEL_DIR  # noqa: E402
-from service.inference.pipeline import PatternGenerator  # noqa: E402
+from service.inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS, PatternGenerator  # noqa: E402
 from service.pattern.panel_slots import occupied_slots  # noqa: E402
 
 READINGS = ("none", "prompt", "reader", "prompt+reader", "truth-empty", "truth")
@@ -93,7 +93,7 @@ def main() -> int:
         else:
             generator.slot_reader = TruthReading(samples, redraw_missing=reading == "truth")
         started = time.perf_counter()
-        result = evaluate_generation(generator, samples, conditions, 12, 3.0, diversity_seeds=1, seed=args.seed)
+        result = evaluate_generation(generator, samples, conditions, DEFAULT_STEPS, DEFAULT_GUIDANCE, diversity_seeds=1, seed=args.seed)
         print(f"{reading} ({','.join(conditions)}; validation [{args.start}:{args.stop}], seed {args.seed}, {time.perf_counter() - started:.0f} s): "
               + format_generation_metrics(result["metrics"], result["attributes"]))
     return 0

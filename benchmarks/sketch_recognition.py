@@ -1,6 +1,6 @@
 """Benchmark: does sketch-only generation recognise the garment in fashion flats drawn by people?
 
-    python benchmarks/sketch_recognition.py [--model-dir DIR] [--seeds 2] [--steps 12] [--guidance 3] [--threads T]
+    python benchmarks/sketch_recognition.py [--model-dir DIR] [--seeds 2] [--steps 12] [--guidance 2.5] [--threads T]
                                             [--bare | --reader-only]
 
 For every test flat (`benchmarks/flats.py`) x style x seed: the drawing goes through `preprocess_sketch`, as an

@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from service.inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS
+
 
 def selected_samples(args) -> list:
     """The samples of `--data` on the chosen `--split` side, the first `--limit` of them."""
@@ -244,8 +246,8 @@ def register(commands) -> None:
     p.add_argument("model", choices=["ae", "generate"])
     p.add_argument("--data", required=True)
     p.add_argument("--conditions", default="text", help="generate: comma-separated subset of text,sketch,body")
-    p.add_argument("--steps", type=int, default=12, help="generate: sampler steps")
-    p.add_argument("--guidance", type=float, default=3.0, help="generate: classifier-free guidance scale")
+    p.add_argument("--steps", type=int, default=DEFAULT_STEPS, help="generate: sampler steps")
+    p.add_argument("--guidance", type=float, default=DEFAULT_GUIDANCE, help="generate: classifier-free guidance scale")
     p.add_argument("--diversity-seeds", type=int, default=3, help="generate: seeds per sample for diversity")
     p.add_argument("--split", choices=["all", "validation", "train"], default="all")
     p.add_argument("--limit", type=int, default=0)

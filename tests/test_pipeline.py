@@ -463,9 +463,10 @@ def test_the_first_draws_are_what_generate_starts_from(generators):
 
 
 def test_the_neckline_a_prompt_names_is_the_one_drawn(generators):
-    """The denoiser draws a V where a round neckline is asked for (seed 0); the pipeline draws it round."""
+    """The denoiser draws a V where a round neckline is asked for (seed 0, guidance 3: the draw this test was written
+    on); the pipeline draws it round."""
     checked, bare = generators
-    request = GenerationRequest(prompt="a fitted top with long sleeves and a round neckline", seed=0, steps=12)
+    request = GenerationRequest(prompt="a fitted top with long sleeves and a round neckline", seed=0, steps=12, guidance=3.0)
     assert prompt_attributes(request.prompt).neckline == "round"
     drawn = pattern_attributes(checked.generate(request)[0], decoded=True)
     assert drawn.neckline == drawn.left_neckline == "round"
@@ -475,12 +476,12 @@ def test_the_neckline_a_prompt_names_is_the_one_drawn(generators):
 
 
 def test_the_lengths_a_prompt_names_are_the_ones_drawn(generators):
-    """Unfitted, seed 0 draws this skirt mid calf and these sleeves short and three-quarter; the pipeline moves the hem
-    and the sleeve ends into the asked classes."""
+    """Unfitted, seed 0 draws this skirt mid calf and these sleeves short and three-quarter (at guidance 3); the pipeline
+    moves the hem and the sleeve ends into the asked classes."""
     checked, bare = generators
     for prompt, fields in (("a knee-length pencil skirt with a wide waistband", {"bottom_length": "knee length", "waistband_width": "wide"}),
                            ("a fitted shirt with elbow-length sleeves", {"sleeve_length": "elbow length", "left_sleeve_length": "elbow length"})):
-        request = GenerationRequest(prompt=prompt, seed=0, steps=12)
+        request = GenerationRequest(prompt=prompt, seed=0, steps=12, guidance=3.0)
         drawn, unfitted = (pattern_attributes(g.generate(request)[0], decoded=True) for g in (checked, bare))
         assert {k: getattr(drawn, k) for k in fields} == fields
         assert {k: getattr(unfitted, k) for k in fields} != fields  # (as in the neckline test: what makes it a check)

@@ -22,7 +22,7 @@ from pydantic import BaseModel, ValidationError
 from starlette.datastructures import UploadFile
 
 from ..conditions.images import decode_upload
-from ..inference.pipeline import MAX_SEED
+from ..inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS, MAX_SEED
 from .dependencies import AdmissionControl, Deadline
 from .errors import InputInvalid
 from .previews import PreviewOptions, preview_options
@@ -56,8 +56,8 @@ class GenerationInputs:
     sketch_back: Image.Image | None
     body: dict[str, float] = field(default_factory=dict)
     seed: int = 0
-    steps: int = 12
-    guidance: float = 3.0
+    steps: int = DEFAULT_STEPS
+    guidance: float = DEFAULT_GUIDANCE
     num_samples: int = 1
     grade: bool = True
 

@@ -14,7 +14,11 @@ import numpy as np
 MAX_PROMPT_CHARS = 1000
 MAX_SAMPLES = 4
 MIN_STEPS, MAX_STEPS, DEFAULT_STEPS = 1, 50, 12
-MIN_GUIDANCE, MAX_GUIDANCE, DEFAULT_GUIDANCE = 0.0, 20.0, 3.0
+# The default guidance: 2.5 since session 25. Against 3, over validation [30:268] and two seeds of each of text + sketch +
+# body, text + body and a sketch alone, Panel L2 averaged 7.85 against 8.08 cm, lower in all four runs with a prompt,
+# and Panel Acc, Stitch Acc and attribute accuracy held (68.7 / 63.1 / 85.9% against 68.8 / 63.0 / 85.8%); the sketch
+# check stayed at 94% (docs/results.md, session 25).
+MIN_GUIDANCE, MAX_GUIDANCE, DEFAULT_GUIDANCE = 0.0, 20.0, 2.5
 MAX_SEED = 2**32 - 1
 
 
