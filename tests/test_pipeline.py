@@ -28,6 +28,19 @@ def spec_bytes(spec) -> str:
     return json.dumps(specification_to_dict(spec), sort_keys=True)
 
 
+def counted_draws(generator, monkeypatch) -> list[int]:
+    """The attempt number of each round of draws `generator` samples from now on, as a list that fills as it goes."""
+    attempts = []
+    original = generator.sample_latents
+
+    def counting(feeds, request, indices, tries, guidance, empty=None):
+        attempts.append(tries[0])
+        return original(feeds, request, indices, tries, guidance, empty)
+
+    monkeypatch.setattr(generator, "sample_latents", counting)
+    return attempts
+
+
 def test_a_draw_that_is_not_the_garment_asked_for_is_redrawn(generators):
     checked, bare = generators
     # A prompt the denoiser alone still gets wrong in some draws (generator 1.4.0 draws "A loose hip-length shirt
@@ -130,14 +143,7 @@ def test_a_draw_with_another_waistband_than_the_prompt_names_is_redrawn(generato
 
     monkeypatch.setattr(attributes, "pattern_attributes", fitted_band)
     monkeypatch.setattr(checked, "sure_slots", lambda request: None)
-    attempts = []
-    original = checked.sample_latents
-
-    def counting(feeds, request, indices, tries, guidance, empty=None):
-        attempts.append(tries[0])
-        return original(feeds, request, indices, tries, guidance, empty)
-
-    monkeypatch.setattr(checked, "sample_latents", counting)
+    attempts = counted_draws(checked, monkeypatch)
     checked.generate(GenerationRequest(prompt="a straight skirt with a straight waistband", seed=0, steps=4))
     assert attempts == list(range(NAMED_PART_DRAWS))  # the band is never the one named: redrawn, to the named parts' limit
     attempts.clear()
@@ -268,14 +274,7 @@ def test_a_draw_that_leaves_empty_a_slot_the_sketch_surely_fills_is_redrawn(gene
     hood = np.zeros(39, dtype=bool)
     hood[[SLOT_OF_NAME["left_hood"], SLOT_OF_NAME["right_hood"]]] = True  # a reading no skirt can satisfy
     monkeypatch.setattr(checked, "sure_slots", lambda request: (np.zeros(39, dtype=bool), hood))
-    attempts = []
-    original = checked.sample_latents
-
-    def counting(feeds, request, indices, tries, guidance, empty=None):
-        attempts.append(tries[0])
-        return original(feeds, request, indices, tries, guidance, empty)
-
-    monkeypatch.setattr(checked, "sample_latents", counting)
+    attempts = counted_draws(checked, monkeypatch)
     spec = checked.generate(GenerationRequest(prompt="a knee-length pencil skirt", seed=0, steps=4))[0]
     assert attempts == list(range(MAX_GENERATION_ATTEMPTS))  # every draw missed the hood: all were drawn
     assert not {"left_hood", "right_hood"} & set(spec.pattern.panels)  # and the best of them is still returned
