@@ -40,6 +40,11 @@ class GenerationRequest:
     num_samples: int = 1
     grade: bool = True  # re-size to `body` by grading where the denoiser does not follow the body (BODY_GRADING)
 
+    @property
+    def user_prompt(self) -> str:
+        """The prompt the user wrote, stripped; "" when there is none (a sketch alone: the sketch reader's is not this)."""
+        return (self.prompt or "").strip()
+
 
 class GenerationInputError(ValueError):
     """A request the generator cannot take; `field` names the offending input (reported as 422)."""
@@ -307,7 +312,7 @@ class PatternGenerator:
         """
         from ..conditions.captions import prompt_attributes, spec_sheet
 
-        prompt = (request.prompt or "").strip()
+        prompt = request.user_prompt
         if prompt:
             return prompt, prompt_attributes(prompt)
         if request.sketch_front is not None and self.sketch_reader is not None:
@@ -359,7 +364,7 @@ class PatternGenerator:
         # A draw that leaves one of these empty misses a part of the sketch (a check, like the attributes').
         filled = None if sure is None or not self.check_attributes else sure[1]
         text_feeds = without_sketch(feeds) if prompt and requested is not None and request.sketch_front is not None else feeds
-        named = bool((request.prompt or "").strip())  # the prompt is the user's: the parts it names are checked too
+        named = bool(request.user_prompt)  # the prompt is the user's: the parts it names are checked too
         for attempt in range(MAX_GENERATION_ATTEMPTS):
             pending = [i for i, b in enumerate(best) if b is None or b[0] > b[1] or (b[0] > 0 and attempt < NAMED_PART_DRAWS)]
             if not pending:
@@ -422,7 +427,7 @@ class PatternGenerator:
 
         if not self.draw_as_asked or stated is None:
             return None
-        if (request.prompt or "").strip():
+        if request.user_prompt:
             return stated
         return GarmentAttributes(**{name: getattr(stated, name) for name in SKETCH_READ_LENGTHS})
 
@@ -431,7 +436,7 @@ class PatternGenerator:
         (not left out by a late redraw). Without a reader the text pass would be the unconditional one, and composing
         would only scale the guidance: that is not what was measured."""
         present = conditional.get("sketch_present")
-        return (self.sketch_reader is not None and not (request.prompt or "").strip()
+        return (self.sketch_reader is not None and not request.user_prompt
                 and present is not None and bool(present[0] > 0))
 
     def sure_slots(self, request: GenerationRequest) -> tuple[np.ndarray, np.ndarray] | None:
@@ -443,7 +448,7 @@ class PatternGenerator:
         from ..conditions.attributes import attribute_slots
         from ..conditions.captions import prompt_attributes
 
-        prompt = (request.prompt or "").strip()
+        prompt = request.user_prompt
         stated = attribute_slots(prompt_attributes(prompt)) if prompt and self.prompt_slots else None
         drawn = None
         if self.slot_reader is not None and request.sketch_front is not None:
