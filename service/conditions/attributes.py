@@ -863,9 +863,9 @@ def contradictions(requested: GarmentAttributes, found: GarmentAttributes) -> li
 # - the waistband: "a straight waistband" drawn fitted is the wrong band. GarmentCode's StraightWB and FittedWB are
 #   different panels, with their edges in another order, so every seam to the band is numbered otherwise;
 # - the bottom: "a godet skirt" drawn as a pencil skirt is another garment.
-# On validation [30:268], seed 0, the waistband reads as named in 80% of patterns before and 95% after (text + sketch +
-# body; text + body: 78 -> 96%), the bottom in 93 -> 98%; over two seeds and both, Stitch Acc gains 1.0-2.1 points
-# (docs/results.md, session 25).
+# On validation [30:268], seed 0, guidance 3, with the redraws `pipeline.NAMED_PART_DRAWS` allows, the waistband reads as
+# named in 80.4% of patterns before and 90.7% after (text + sketch + body; text + body: 77.6 -> 88.8%), the bottom in
+# 92.9 -> 95.8%; over two seeds and both, Stitch Acc gains 0.5-1.6 points (docs/results.md, session 25).
 # Redrawing for an asymmetry, a slit, a neckline or a hem length gained 0.6 points of attribute accuracy at most, and
 # cost Panel Acc, Stitch Acc or Panel L2: necklines and hem lengths are drawn in instead (`necklines`, `lengths`).
 NAMED_PARTS = ("waistband", "bottom")
