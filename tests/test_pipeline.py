@@ -101,7 +101,7 @@ def test_late_redraws_follow_the_prompt_without_the_sketch(generators, monkeypat
 
     monkeypatch.setattr(checked, "sample_latents", spy)
     # Every draw is counted as not the garment asked for, so all attempts run whatever the installed generator draws.
-    monkeypatch.setattr(pipeline_module, "_contradiction_count", lambda requested, spec, lengths, named_parts=False: (1, 0))
+    monkeypatch.setattr(pipeline_module, "_asked_misses", lambda requested, spec, lengths, named_parts=False: (1, 0))
     checked.generate(GenerationRequest(prompt="a hip-length shirt with long sleeves and a hood", sketch_front=sketch, seed=0, steps=4))
     assert [a for a, _ in seen] == list(range(len(seen))) and len(seen) > TEXT_ONLY_FROM_ATTEMPT
     assert all(present == (1.0 if attempt < TEXT_ONLY_FROM_ATTEMPT else 0.0) for attempt, present in seen)
@@ -114,13 +114,13 @@ def test_the_parts_a_prompt_names_are_checked_but_not_those_the_sketch_reader_re
 
     checked, _ = generators
     named = []
-    original = pipeline_module._contradiction_count
+    original = pipeline_module._asked_misses
 
     def spy(requested, spec, lengths, named_parts=False):
         named.append(named_parts)
         return original(requested, spec, lengths, named_parts)
 
-    monkeypatch.setattr(pipeline_module, "_contradiction_count", spy)
+    monkeypatch.setattr(pipeline_module, "_asked_misses", spy)
     checked.generate(GenerationRequest(prompt="a knee-length skirt with a straight waistband", seed=0, steps=4))
     assert named and all(named)
     if checked.sketch_reader is None:

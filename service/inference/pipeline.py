@@ -381,7 +381,7 @@ class PatternGenerator:
                     spec, _ = shape_necklines(spec, as_asked)
                     spec, _ = fit_lengths(spec, as_asked, lengths)
                 # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
-                contradicted, parts = _contradiction_count(requested, spec, lengths, named_parts=named)
+                contradicted, parts = _asked_misses(requested, spec, lengths, named_parts=named)
                 misses = contradicted + parts + int(came_apart) + _slots_left_empty(filled, spec)
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, parts, spec)
@@ -492,7 +492,7 @@ def _slots_left_empty(filled: np.ndarray | None, spec) -> int:
     return 0 if filled is None else int((filled & ~occupied_slots(spec.pattern.panels)).sum())
 
 
-def _contradiction_count(requested, spec, lengths, named_parts: bool = False) -> tuple[int, int]:
+def _asked_misses(requested, spec, lengths, named_parts: bool = False) -> tuple[int, int]:
     """(how many defining properties of the asked-for garment the pattern contradicts, and with `named_parts` (the
     user's own prompt, not the sketch reader's reading) how many of the parts it names it draws otherwise:
     `attributes.parts_drawn_otherwise`, a fitted waistband for a straight one); (0, 0) when nothing was asked."""
