@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from service.conditions.body import sample_bodies  # noqa: E402
-from service.inference.pipeline import DEFAULT_GUIDANCE, GenerationRequest, PatternGenerator  # noqa: E402
+from service.inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS, GenerationRequest, PatternGenerator  # noqa: E402
 
 PROMPTS = [
     "a fitted t-shirt with short sleeves",
@@ -39,7 +39,7 @@ def percentile(values: list[float], q: float) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=12)
+    parser.add_argument("--steps", type=int, default=DEFAULT_STEPS)
     parser.add_argument("--guidance", type=float, default=DEFAULT_GUIDANCE)
     parser.add_argument("--repeats", type=int, default=20)
     parser.add_argument("--threads", type=int, default=None)

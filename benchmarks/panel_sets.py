@@ -45,7 +45,7 @@ class TruthReading:
         self.redraw_missing = redraw_missing
         self.filled_of = {}  # the sketch's bytes -> the sample's filled slots (39,)
         for sample in samples:
-            request, _ = sample_request(sample, ("sketch",), 0, 12, 3.0)  # the drawing the evaluation makes
+            request, _ = sample_request(sample, ("sketch",), 0, DEFAULT_STEPS, DEFAULT_GUIDANCE)  # the drawing the evaluation makes
             self.filled_of[self.key(request.sketch_front)] = occupied_slots(sample.load_pattern().pattern.panels)
 
     @staticmethod
