@@ -232,6 +232,27 @@ paths:
       description: 'A valid pattern -> its latent codes under the auto-encoder (an
         invalid one: 422 with its problems).'
       operationId: encode_encode_post
+      parameters:
+      - name: search_steps
+        in: query
+        required: false
+        schema:
+          type: integer
+          maximum: 200
+          minimum: 0
+          description: 'Steps of the code search that improves the encoder''s codes against
+            the decoder, about 12 ms each on 2 cores; the searched codes are
+            returned only where they decode closer to the pattern. 0: the
+            encoder''s codes alone, within a few ms. On the validation split, 50
+            steps (what sewingldm reconstruct takes) bring Panel L2 from 1.42 to
+            0.91 cm.'
+          default: 0
+          title: Search Steps
+        description: 'Steps of the code search that improves the encoder''s codes against the
+          decoder, about 12 ms each on 2 cores; the searched codes are returned
+          only where they decode closer to the pattern. 0: the encoder''s codes
+          alone, within a few ms. On the validation split, 50 steps (what
+          sewingldm reconstruct takes) bring Panel L2 from 1.42 to 0.91 cm.'
       requestBody:
         content:
           application/json:
@@ -898,12 +919,17 @@ components:
           maxItems: 2
           minItems: 2
           title: Shape
+        search_steps:
+          type: integer
+          title: Search Steps
+          description: 'the steps of the code search asked for (0: the encoder''s codes)'
         model:
           $ref: '#/components/schemas/ModelRef'
       type: object
       required:
       - latent
       - shape
+      - search_steps
       - model
       title: EncodeResponse
       description: 'A pattern''s latent codes: `shape[0]` tokens of `shape[1]` values,

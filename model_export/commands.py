@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 from service.inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS
@@ -142,10 +143,13 @@ def cmd_export(args) -> int:
         print(f"exported {entry['name']} {entry['version']} (conditions {','.join(entry['conditions'])}): "
               f"sampler parity torch vs onnx {entry['parity_max_abs']:.2e}")
         return 0
-    from model_export.ae.export import export_autoencoder, export_empty_slot, requantize
+    from model_export.ae.export import export_autoencoder, export_decoder_gradient, export_empty_slot, requantize
 
     if args.requantize:
         entry = requantize(args.model_dir)
+    elif args.gradient:
+        entry = export_decoder_gradient(args.model_dir)
+        print(f"decoder gradient parity torch vs onnx: {entry['code_search']['parity']}")
     else:
         entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, version)
         if Path(args.data).is_dir():  # a new latent space: its empty slot with it
@@ -164,17 +168,26 @@ def cmd_evaluate(args) -> int:
     from model_export.ae.export import write_metrics
     from service.inference.autoencoder import PatternAutoEncoderRuntime
 
+    from service.inference.code_search import OFFLINE_SEARCH_STEPS
+
     samples = selected_samples(args)
     runtime = PatternAutoEncoderRuntime(args.model_dir)
-    result = evaluate_autoencoder(runtime, samples)
-    print(f"evaluate ae ({args.split} of {args.data}): " + format_metrics(result["metrics"]))
+    steps = OFFLINE_SEARCH_STEPS if args.search_steps is None else args.search_steps
+    if steps < 0 or (steps and runtime.gradient is None):
+        print(f"--search-steps {steps}: " + ("must be 0 or more" if steps < 0 else
+              f"{runtime.name} {runtime.version} has no decoder gradient; run sewingldm export ae --gradient"), file=sys.stderr)
+        return 2
+    result = evaluate_autoencoder(runtime, samples, search_steps=steps)
+    result["metrics"]["search_steps"] = float(steps)
+    print(f"evaluate ae ({args.split} of {args.data}, {steps} search steps): " + format_metrics(result["metrics"]))
     if result["failures"]:
         print(f"failed: {', '.join(result['failures'][:20])}{' ...' if len(result['failures']) > 20 else ''}")
     if args.json:
         with open(args.json, "w") as handle:
             json.dump(result, handle, indent=2)
-    if args.update_manifest:
-        write_metrics(args.model_dir, {**result["metrics"], "split": args.split, "data": str(args.data)})
+    if args.update_manifest:  # the default search's figures are the entry's `metrics`, any other's beside them
+        key = "metrics" if steps == OFFLINE_SEARCH_STEPS else f"metrics_search_steps_{steps}"
+        write_metrics(args.model_dir, {**result["metrics"], "split": args.split, "data": str(args.data)}, key)
     return 0
 
 
@@ -231,6 +244,8 @@ def register(commands) -> None:
                    help="empty-slot: the GarmentCodeData-layout folder whose training patterns give the empty slot's latent")
     p.add_argument("--model-dir", default=str(MODEL_DIR))
     p.add_argument("--version", default=None, help="the exported version (default 1.0.0; --split-installed: the installed one)")
+    p.add_argument("--gradient", action="store_true",
+                   help="ae: write the installed decoder's gradient graph (the code search's), without a checkpoint")
     p.add_argument("--requantize", action="store_true",
                    help="ae: quantize the installed float encoder and decoder to int8 again, without a checkpoint")
     p.add_argument("--split-installed", action="store_true",
@@ -255,6 +270,8 @@ def register(commands) -> None:
     p.add_argument("--json", help="also write the metrics and failures to this file")
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
     p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
+    p.add_argument("--search-steps", type=int, default=None,
+                   help="ae: steps of the code search per pattern, as /encode takes them (default: /encode's; 0: the encoder's codes)")
     p.add_argument("--no-grade", action="store_true", help="generate: the draws not graded to the sample's body (the rest as served)")
     p.set_defaults(run=cmd_evaluate)
 

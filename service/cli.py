@@ -12,6 +12,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 
+from .inference.code_search import OFFLINE_SEARCH_STEPS
 from .pattern.compare import compare_patterns
 from .pattern.render import VIEWS, render_png, render_svg
 from .pattern.representation import RepresentationError, decode_pattern, encode_pattern
@@ -85,6 +86,8 @@ def cmd_roundtrip(args) -> int:
 
 
 def cmd_reconstruct(args) -> int:
+    from tqdm import tqdm
+
     from .inference.autoencoder import PatternAutoEncoderRuntime
     from .inference.models import ModelUnavailable
 
@@ -93,13 +96,20 @@ def cmd_reconstruct(args) -> int:
     except ModelUnavailable as error:
         print(f"cannot load the auto-encoder: {error}", file=sys.stderr)
         return 2
+    if args.search_steps < 0:
+        print(f"--search-steps must be 0 or more, not {args.search_steps}", file=sys.stderr)
+        return 2
+    if args.search_steps and runtime.gradient is None:
+        print(f"{runtime.name} {runtime.version} has no decoder gradient to search codes with: pass --search-steps 0 "
+              "or run sewingldm export ae --gradient", file=sys.stderr)
+        return 2
     files = specification_files(Path(args.dir))
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = invalid = failed = 0
-    for path in files:
+    for path in tqdm(files, desc="reconstruct", unit="pattern", disable=not sys.stderr.isatty()):
         try:
-            decoded = runtime.reconstruct(load_specification(path))
+            decoded = runtime.reconstruct(load_specification(path), args.search_steps)
         except (SpecificationError, RepresentationError) as error:
             failed += 1
             print(f"{path}: cannot encode: {error}", file=sys.stderr)
@@ -145,6 +155,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir")
     p.add_argument("--out", required=True)
     p.add_argument("--model-dir", default=None, help="a folder with manifest.json (default: the installed models)")
+    p.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS,
+                   help="steps of the code search that improves the encoder's codes of each pattern against the decoder "
+                        "(0: the encoder's codes, about 4 ms; each step about 12 ms on 2 cores)")
     p.set_defaults(run=cmd_reconstruct)
 
     p = commands.add_parser("serve", help="serve the HTTP API (HOST, PORT, WORKERS, MAX_CONCURRENCY, ORT_THREADS from the environment)")

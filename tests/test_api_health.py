@@ -46,7 +46,7 @@ def test_models_lists_name_version_sha256_latent_shape_and_conditions(client):
     autoencoder = models["pattern-autoencoder"]
     assert autoencoder["version"] == "1.2.0"
     assert autoencoder["latent_shape"] == [312, 6]
-    assert set(autoencoder["sha256"]) == {"encoder", "encoder_float", "decoder", "decoder_float", "statistics"}
+    assert set(autoencoder["sha256"]) == {"encoder", "encoder_float", "decoder", "decoder_float", "decoder_gradient", "statistics"}
     assert all(re.fullmatch(r"[0-9a-f]{64}", digest) for digest in autoencoder["sha256"].values())
     assert autoencoder["conditions"] == []
 

@@ -51,6 +51,48 @@ def test_encode_returns_the_latent_its_shape_and_the_model(client, skirt_documen
     assert body["model"] == {"name": "pattern-autoencoder", "version": "1.2.0"}
 
 
+def test_encode_gives_the_encoders_codes_and_searches_codes_that_decode_as_close_or_closer_when_asked(client):
+    from service.pattern.metrics import ReconstructionScores
+    from service.pattern.spec import parse_specification
+
+    documents = [json.loads(p.read_text()) for p in shared_specification_files()[:3]] or [make_skirt_document()]
+    for document in documents:
+        encoded = client.post("/encode", json=document).json()
+        searched = client.post("/encode", params={"search_steps": 20}, json=document).json()
+        assert encoded["search_steps"] == 0 and searched["search_steps"] == 20
+        assert {v for row in searched["latent"] for v in row} <= {-1.0, -0.5, 0.0, 0.5, 1.0}
+        ranks = []
+        for body in (encoded, searched):
+            decoded = client.post("/decode", json={"latent": body["latent"]})
+            assert decoded.status_code == 200
+            scores = ReconstructionScores()
+            scores.add(parse_specification(document), parse_specification(decoded.json()), True)
+            ranks.append(scores.rank())
+        assert ranks[1] >= ranks[0]
+
+
+@pytest.mark.parametrize("steps", ["-1", "201", "many", "2.5"])
+def test_encode_refuses_search_steps_out_of_range_naming_the_query(client, skirt_document, steps):
+    found = problems(client.post("/encode", params={"search_steps": steps}, json=skirt_document))
+    assert [p["where"] for p in found] == ["query.search_steps"]
+
+
+def test_encode_without_a_decoder_gradient_is_503_only_when_a_search_is_asked(skirt_document, monkeypatch):
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+
+    loaded = PatternAutoEncoderRuntime.__init__
+
+    def without_gradient(self, *args, **kwargs):
+        loaded(self, *args, **kwargs)
+        self.gradient = None  # an entry exported before the gradient graph existed
+
+    monkeypatch.setattr(PatternAutoEncoderRuntime, "__init__", without_gradient)
+    with serving() as client:
+        response = client.post("/encode", params={"search_steps": 10}, json=skirt_document)
+        assert response.status_code == 503 and "search_steps=0" in response.json()["detail"]
+        assert client.post("/encode", json=skirt_document).status_code == 200
+
+
 def test_encode_is_deterministic(client, skirt_document):
     assert client.post("/encode", json=skirt_document).content == client.post("/encode", json=skirt_document).content
 

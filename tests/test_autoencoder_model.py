@@ -235,6 +235,46 @@ def test_export_writes_the_int8_networks_the_runtime_loads_and_requantize_repeat
     assert read_manifest(models)["models"][runtime.name]["files"] == entry["files"]
 
 
+def test_export_writes_the_decoders_gradient_which_matches_torchs_and_the_search_lowers_the_loss_with(tmp_path):
+    from model_export.ae.export import load_checkpoint
+    from model_export.ae.gradient import GRADIENT_FILE, refinement_loss
+    from service.inference import code_search
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+    from service.pattern.representation import encode_pattern
+    from service.pattern.spec import parse_specification
+
+    models, entry = _export_tiny_trained(tmp_path)
+    assert entry["files"]["decoder_gradient"]["path"] == GRADIENT_FILE
+    assert max(entry["code_search"]["parity"].values()) < 1e-4
+    runtime = PatternAutoEncoderRuntime(models)
+    spec = parse_specification(make_skirt_document())
+    features = encode_pattern(spec).edge_features
+    bounded = runtime.encode_features(features[None])[0]
+    codes = runtime.quantize(bounded)
+    target = standardize(features, runtime.stats).astype(np.float32)
+
+    # The ONNX graph's gradient and loss are torch autograd's, on a real pattern's codes
+    model, ckpt = load_checkpoint(tmp_path / "run" / "ckpt.pt")
+    codes_t, target_t = torch.tensor(codes[None]), torch.tensor(target[None])
+    expected, (loss,) = torch.func.grad(refinement_loss(model, runtime.stats), has_aux=True)(
+        codes_t, target_t, *[p.detach() for p in model.decoder.parameters()])
+    got, got_loss = runtime.gradient.run(None, {"codes": codes[None], "target": target[None]})
+    np.testing.assert_allclose(got, expected.numpy(), atol=1e-5)
+    np.testing.assert_allclose(got_loss, [float(loss)], rtol=1e-4)
+
+    # The search through it: the loss of the codes it keeps is the least it scored, never above the encoder's
+    def gradient(c):
+        g, value = runtime.gradient.run(None, {"codes": c[None], "target": target[None]})
+        return g[0], float(value[0])
+
+    searched, losses, _ = code_search.search_codes(gradient, bounded, runtime.levels, steps=20)
+    assert min(losses) < losses[0] and gradient(searched)[1] == min(losses)
+    np.testing.assert_array_equal(runtime.search_codes(features, bounded, 20), searched)
+    # encode_latent keeps, of the encoder's and the searched codes, those that decode closer to the pattern
+    assert any(np.array_equal(runtime.encode_latent(spec, 20), c) for c in (codes, searched))
+    np.testing.assert_array_equal(runtime.encode_latent(spec), codes)
+
+
 def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(tmp_path):
     from model_export.ae.export import installed_autoencoder
 
@@ -277,6 +317,53 @@ def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(
     export_onnx(PatternAutoEncoder(AE_Tiny()).eval(), other)
     with pytest.raises(ValueError, match="not the frozen encoder"):
         export_autoencoder(tmp_path / "fine" / "run" / "ckpt.pt", other)
+
+
+def test_an_encoder_refit_keeps_the_decoder_files_its_latent_space_and_empty_slot_codes(tmp_path):
+    from model_export.ae.export import DECODER_FILE, DECODER_INT8_FILE, ENCODER_FILE, export_autoencoder, installed_autoencoder
+    from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
+    from service.inference.models import read_manifest, sha256_of, write_manifest
+
+    models, parent = _export_tiny_trained(tmp_path)
+    manifest = read_manifest(models)
+    empty = {"codes": [0.5] * int(np.prod(parent["latent_shape"]))}  # as `sewingldm export empty-slot` records it
+    manifest["models"][parent["name"]]["empty_slot_latent"] = empty
+    write_manifest(manifest, models)
+    space = latent_space_of(PatternAutoEncoderRuntime(models))
+    start, _ = installed_autoencoder(models)
+
+    (tmp_path / "refit").mkdir()
+    config = _tiny_config(tmp_path / "refit", tmp_path / "data", 3)
+    config.init_from_models, config.freeze_decoder = str(models), True
+    train(config)
+    tuned = torch.load(tmp_path / "refit" / "run" / "ckpt.pt", weights_only=False)["model"]
+    assert all(torch.equal(v, start.state_dict()[k]) for k, v in tuned.items() if k.startswith("decoder."))
+    assert any(not torch.equal(v, start.state_dict()[k]) for k, v in tuned.items() if k.startswith("encoder."))
+
+    decoder_sha, int8_sha, encoder_sha = (sha256_of(models / name) for name in (DECODER_FILE, DECODER_INT8_FILE, ENCODER_FILE))
+    entry = export_autoencoder(tmp_path / "refit" / "run" / "ckpt.pt", models, version="0.1.1")
+    assert (sha256_of(models / DECODER_FILE), sha256_of(models / DECODER_INT8_FILE)) == (decoder_sha, int8_sha)
+    assert entry["files"]["encoder_float"]["sha256"] != encoder_sha  # the refit encoder writes other codes
+    # ... in the parent's latent space: a generator trained on the parent's codes pairs with it, and holds empty slots
+    # at the parent's codes, which the same decoder reads as empty
+    assert entry["latent_space"] == space and latent_space_of(PatternAutoEncoderRuntime(models)) == space
+    assert space["autoencoder_version"] == parent["version"] and space["encoder_sha256"] == encoder_sha
+    assert entry["empty_slot_latent"] == empty
+    assert entry["fine_tuned_from"] == {"version": parent["version"], "kept": ["decoder"], "metrics": parent["metrics"]}
+
+    # A folder whose decoder is another network is refused, not silently paired with this encoder.
+    other = tmp_path / "other"
+    torch.manual_seed(1)
+    export_onnx(PatternAutoEncoder(AE_Tiny()).eval(), other)
+    with pytest.raises(ValueError, match="not the frozen decoder"):
+        export_autoencoder(tmp_path / "refit" / "run" / "ckpt.pt", other)
+
+
+def test_training_refuses_to_freeze_both_halves(tmp_path):
+    _write_samples(tmp_path / "data", 4)
+    config = _tiny_config(tmp_path, tmp_path / "data", 1, freeze_encoder=True, freeze_decoder=True)
+    with pytest.raises(ValueError, match="leave nothing to train"):
+        train(config)
 
 
 def test_self_attention_loads_multihead_attention_weights_and_computes_the_same():

@@ -332,7 +332,8 @@ def test_the_generator_refuses_an_autoencoder_of_another_latent_space(generators
 
     class OtherEncoder:  # the installed auto-encoder with another encoder file: another latent space
         name, version, latent_shape = "pattern-autoencoder", "9.9.9", generator.autoencoder.latent_shape
-        entry = {"files": {**generator.autoencoder.entry["files"], "encoder_float": {"path": "x.onnx", "sha256": "0" * 64}}}
+        entry = {"version": "9.9.9", "latent_shape": list(generator.autoencoder.latent_shape),
+                 "files": {**generator.autoencoder.entry["files"], "encoder_float": {"path": "x.onnx", "sha256": "0" * 64}}}
 
     trained_on = generator.denoiser.latent_space["autoencoder_version"]  # the auto-encoder whose encoder made its codes
     with pytest.raises(ModelUnavailable, match=f"trained on the codes of pattern-autoencoder {re.escape(trained_on)}, not of the installed 9.9.9"):

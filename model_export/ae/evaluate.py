@@ -15,8 +15,12 @@ from service.pattern.representation import RepresentationError, encode_pattern
 from service.pattern.spec import SpecificationError
 
 
-def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sample], batch_size: int = 32) -> dict:
-    """Reconstruct every sample and score it; returns the metrics, codebook usage and failures."""
+def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sample], batch_size: int = 32,
+                         search_steps: int = 0) -> dict:
+    """Reconstruct every sample and score it; returns the metrics, codebook usage and failures. `search_steps` > 0:
+    each pattern encoded alone and its codes searched (`encode_latent`), as /encode and `sewingldm reconstruct` do;
+    0: the encoder run on batches of `batch_size` (its int8 activations are quantized per batch, so a few codes differ from
+    a pattern's encoded alone: Panel L2 1.432 cm against 1.423 on the validation split)."""
     scores = ReconstructionScores()
     codes_all, skipped = [], []
     for start in tqdm(range(0, len(samples), batch_size), desc="evaluate ae", unit="batch", disable=not sys.stderr.isatty()):
@@ -30,7 +34,10 @@ def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sampl
                 skipped.append(sample.sample_id)
         if not specs:
             continue
-        codes = runtime.quantize(runtime.encode_features(np.stack(features)))
+        if search_steps:
+            codes = np.stack([runtime.encode_latent(spec, search_steps) for _, spec in specs])  # (B, T, d)
+        else:
+            codes = runtime.quantize(runtime.encode_features(np.stack(features)))
         codes_all.append(codes)
         outputs = runtime.decode_outputs(codes)
         for (sample_id, spec), output in zip(specs, outputs):

@@ -9,7 +9,7 @@ import numpy as np
 import torch
 
 from model_export.ae.model import AutoEncoderConfig, PatternAutoEncoder
-from service.inference.autoencoder import AUTOENCODER, quantize_latent, reference_file
+from service.inference.autoencoder import AUTOENCODER, entry_latent_space, quantize_latent, reference_file
 from service.inference.models import MODEL_DIR, read_manifest, sha256_of, write_manifest, set_model_entry
 from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics
@@ -43,8 +43,9 @@ def load_checkpoint(path: str | Path) -> tuple[PatternAutoEncoder, dict]:
     return model.eval(), ckpt
 
 
-def export_onnx(model: PatternAutoEncoder, out_dir: str | Path, encoder: bool = True) -> tuple[Path, Path]:
-    """Write encoder (unless `encoder` is False) and decoder ONNX files (dynamic batch) and return their paths."""
+def export_onnx(model: PatternAutoEncoder, out_dir: str | Path, encoder: bool = True, decoder: bool = True) -> tuple[Path, Path]:
+    """Write the encoder and decoder ONNX files (dynamic batch; either left out where its flag is False) and return
+    their paths."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cfg = model.cfg
@@ -56,9 +57,10 @@ def export_onnx(model: PatternAutoEncoder, out_dir: str | Path, encoder: bool = 
             torch.onnx.export(BoundedEncoder(model), (features,), str(encoder_path), input_names=["edge_features"],
                               output_names=["bounded"], dynamic_axes={"edge_features": {0: "batch"}, "bounded": {0: "batch"}},
                               opset_version=17, dynamo=False)
-        torch.onnx.export(model.decoder, (latent,), str(decoder_path), input_names=["latent"],
-                          output_names=["edge_outputs"], dynamic_axes={"latent": {0: "batch"}, "edge_outputs": {0: "batch"}},
-                          opset_version=17, dynamo=False)
+        if decoder:
+            torch.onnx.export(model.decoder, (latent,), str(decoder_path), input_names=["latent"],
+                              output_names=["edge_outputs"], dynamic_axes={"latent": {0: "batch"}, "edge_outputs": {0: "batch"}},
+                              opset_version=17, dynamo=False)
     return encoder_path, decoder_path
 
 
@@ -122,13 +124,16 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
     """Export a checkpoint into `model_dir` (the float encoder and decoder and their int8 versions) and record
     it in the manifest; returns the manifest entry."""
     model, ckpt = load_checkpoint(ckpt_path)
-    # A decoder fine-tune keeps the installed encoder files, byte for byte: the generator's latent space is named
-    # by the float encoder's sha256, and an export of the same weights by another torch writes other bytes
+    # A fine-tune of one half keeps the other half's installed files, byte for byte: the generator's latent space is
+    # named by the float encoder's sha256, and an export of the same weights by another torch writes other bytes
     # (session 11: 1.1.1's encoder exported again differed), which would make the installed generator refuse it.
-    keep_encoder = bool(ckpt["config"].get("freeze_encoder")) and (Path(model_dir) / ENCODER_FILE).exists()
-    if keep_encoder:
-        check_encoder_file(model, Path(model_dir) / ENCODER_FILE)
-    export_onnx(model, model_dir, encoder=not keep_encoder)
+    kept = {role: bool(ckpt["config"].get(f"freeze_{role}")) and (Path(model_dir) / name).exists()
+            for role, name in (("encoder", ENCODER_FILE), ("decoder", DECODER_FILE))}
+    for role, keep in kept.items():
+        if keep:
+            check_network_file(model, Path(model_dir) / (ENCODER_FILE if role == "encoder" else DECODER_FILE), role)
+    parent = read_manifest(model_dir)["models"].get(AUTOENCODER) if any(kept.values()) else None
+    export_onnx(model, model_dir, encoder=not kept["encoder"], decoder=not kept["decoder"])
     stats = FeatureStatistics.from_json(ckpt["stats"])
     stats.save(Path(model_dir) / STATS_FILE)
     train_config = ckpt["config"]
@@ -152,22 +157,59 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         },
         "metrics": metrics or {},
     }
+    if parent is not None:
+        # The fine-tuned half reads or writes the parent's codes: the latent space, and the codes that hold a slot
+        # empty in it (which the generator learned), stay the parent's.
+        entry["latent_space"] = entry_latent_space(parent)
+        entry["fine_tuned_from"] = {"version": parent["version"], "kept": [role for role, keep in kept.items() if keep],
+                                    "metrics": parent.get("metrics", {})}
+        if "fine_tuned_from" in parent:  # the lineage, parent by parent
+            entry["fine_tuned_from"]["fine_tuned_from"] = parent["fine_tuned_from"]
+        if "empty_slot_latent" in parent:
+            entry["empty_slot_latent"] = parent["empty_slot_latent"]
     set_model_entry(AUTOENCODER, entry, model_dir)
+    return export_decoder_gradient(model_dir, model, stats)
+
+
+def export_decoder_gradient(model_dir: str | Path = MODEL_DIR, model: PatternAutoEncoder | None = None,
+                            stats: FeatureStatistics | None = None) -> dict:
+    """Write the decoder's gradient graph (`model_export/ae/gradient.py`) of `model` (default: the installed
+    auto-encoder, rebuilt from its float files) into `model_dir` and record it in the manifest entry, with its
+    parity against torch's autograd: what /encode and reconstruction search codes with. Returns the entry."""
+    from model_export.ae.gradient import GRADIENT_FILE, REFINEMENT_LOSS_WEIGHTS, TAG_WEIGHT, export_gradient
+
+    if model is None:
+        model, stats = installed_autoencoder(model_dir)
+    parity_figures = export_gradient(model, stats, Path(model_dir) / GRADIENT_FILE)
+    manifest = read_manifest(model_dir)
+    entry = manifest["models"][AUTOENCODER]
+    entry["files"]["decoder_gradient"] = {"path": GRADIENT_FILE, "sha256": sha256_of(Path(model_dir) / GRADIENT_FILE)}
+    entry["code_search"] = {"loss_weights": list(REFINEMENT_LOSS_WEIGHTS), "tag_weight": TAG_WEIGHT, "parity": parity_figures,
+                            "exported": datetime.date.today().isoformat()}
+    write_manifest(manifest, model_dir)
     return entry
 
 
-def check_encoder_file(model: PatternAutoEncoder, encoder_path: str | Path, atol: float = 1e-4) -> None:
-    """Raise unless the ONNX encoder file computes the checkpoint's encoder (bounded latent within `atol` on a
-    fixed random batch): a frozen encoder kept from the installed files must be the one that was trained on."""
+def check_network_file(model: PatternAutoEncoder, path: str | Path, role: str, atol: float = 1e-4) -> None:
+    """Raise unless the ONNX file of `role` ("encoder" or "decoder") computes the checkpoint's network (the bounded
+    latent, or the decoder's output, within `atol` on a fixed random input): a frozen half kept from the installed
+    files must be the one the other half was trained with."""
     import onnxruntime as ort
 
-    x = np.random.default_rng(0).standard_normal((1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)).astype(np.float32)
+    rng = np.random.default_rng(0)
+    if role == "encoder":
+        x = rng.standard_normal((1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)).astype(np.float32)
+        network, feed = lambda t: torch.tanh(model.encoder(t)), "edge_features"
+    else:
+        x = quantize_latent(np.tanh(rng.standard_normal((1, model.cfg.latent_tokens, model.cfg.latent_dim))),
+                            model.cfg.levels).astype(np.float32)
+        network, feed = model.decoder, "latent"
     with torch.no_grad():
-        expected = torch.tanh(model.encoder(torch.from_numpy(x))).numpy()
-    mismatch = (f"{encoder_path} is not the frozen encoder of this checkpoint: export into a folder that holds "
+        expected = network(torch.from_numpy(x)).numpy()
+    mismatch = (f"{path} is not the frozen {role} of this checkpoint: export into a folder that holds "
                 "the auto-encoder it was fine-tuned from")
     try:
-        got = ort.InferenceSession(str(encoder_path), providers=["CPUExecutionProvider"]).run(None, {"edge_features": x})[0]
+        got = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {feed: x})[0]
     except Exception as error:  # noqa: BLE001 - onnxruntime refusing the input (another network's shapes) is a mismatch too
         raise ValueError(f"{mismatch} ({error})") from error
     if got.shape != expected.shape or np.abs(got - expected).max() > atol:
@@ -274,9 +316,9 @@ def installed_autoencoder(model_dir: str | Path = MODEL_DIR) -> tuple[PatternAut
     return model, FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
 
 
-def write_metrics(model_dir: str | Path, metrics: dict) -> None:
+def write_metrics(model_dir: str | Path, metrics: dict, key: str = "metrics") -> None:
     manifest = read_manifest(model_dir)
-    manifest["models"][AUTOENCODER]["metrics"] = metrics
+    manifest["models"][AUTOENCODER][key] = metrics
     write_manifest(manifest, model_dir)
 
 

@@ -9,6 +9,8 @@ config, history, statistics), which a rerun resumes from. Training stops at `max
 `init_from_models` starts from an installed auto-encoder (its ONNX files and statistics, e.g. service/models)
 instead of random weights, and `freeze_encoder` trains the decoder alone: the latent codes stay exactly what
 they were, so the generator trained on them stays valid while the decoder learns to read them more precisely.
+`freeze_decoder` trains the encoder alone, the other way round: the decoder, and so what every code means, stays, and
+the encoder learns to pick the codes that this decoder turns into the pattern most precisely.
 """
 
 from __future__ import annotations
@@ -51,6 +53,7 @@ class TrainConfig:
     plot_path: str = "docs/ae_training.png"
     init_from_models: str = ""  # a model dir: start from its installed auto-encoder (weights and statistics)
     freeze_encoder: bool = False  # train the decoder only: the codes, and the generator's latent space, stay
+    freeze_decoder: bool = False  # train the encoder only: what each code decodes to, and so the generator, stays
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
@@ -188,8 +191,12 @@ def train(cfg: TrainConfig) -> dict:
     else:
         model_cfg = start_model.cfg if start_model is not None else cfg.model_config()
     model = start_model if start_model is not None else PatternAutoEncoder(model_cfg)
+    if cfg.freeze_encoder and cfg.freeze_decoder:
+        raise ValueError("freeze_encoder and freeze_decoder together leave nothing to train")
     if cfg.freeze_encoder:
         model.encoder.requires_grad_(False)
+    if cfg.freeze_decoder:
+        model.decoder.requires_grad_(False)
     trained = [p for p in model.parameters() if p.requires_grad]
     optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, [], 0.0

@@ -24,7 +24,7 @@ import numpy as np
 from tqdm import tqdm
 
 from model_export.dataset import load_dataset
-from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
+from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of, reference_file
 from service.inference.models import MODEL_DIR
 from service.inference.text_encoder import TextEncoderRuntime
 from service.pattern.representation import NUM_SLOTS
@@ -123,7 +123,9 @@ def prepare_diffusion_data(dataset_dir: str | Path, model_dir: str | Path = MODE
     autoencoder = PatternAutoEncoderRuntime(model_dir, reference=True)  # the float encoder: torch's codes
     text_encoder = TextEncoderRuntime(model_dir)
     latent_space = latent_space_of(autoencoder)
-    ae_tag = latent_space["encoder_sha256"][:12]
+    # The cache is named by the encoder file that writes the codes, not by the space: an encoder refit on the same
+    # frozen decoder shares the space but writes other codes.
+    ae_tag = reference_file(autoencoder.entry["files"], "encoder")["sha256"][:12]
     te_tag = text_encoder.entry["files"]["model"]["sha256"][:12]
 
     latent_cache = dataset_dir / f"latents_{ae_tag}_{n}.npy"

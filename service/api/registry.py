@@ -68,6 +68,8 @@ def _warm_up(autoencoder: PatternAutoEncoderRuntime) -> None:
     features = rep.empty_edge_features(autoencoder.max_edges).reshape(1, -1, rep.NUM_FEATURES)
     autoencoder.encode_features(features)
     autoencoder.decode_outputs(np.zeros((1, *autoencoder.latent_shape)))
+    if autoencoder.gradient is not None:
+        autoencoder.search_codes(features[0], np.zeros(autoencoder.latent_shape, dtype=np.float32), 0)
 
 
 def load_models(settings: Settings) -> LoadedModels:

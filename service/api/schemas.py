@@ -111,6 +111,7 @@ class EncodeResponse(BaseModel):
 
     latent: list[list[float]]
     shape: tuple[int, int]
+    search_steps: int = Field(description="the steps of the code search asked for (0: the encoder's codes)")
     model: ModelRef
 
 

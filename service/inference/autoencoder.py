@@ -8,6 +8,10 @@ Quantization round(n * bounded) / n happens here, in numpy, so that codes are ex
 The service runs the int8 files (`encoder`, `decoder` in the manifest); `reference=True` loads the float
 ones they were quantized from (`encoder_float`, `decoder_float`), whose codes are torch's exactly: the
 generator's training latents are made with them.
+
+    decoder_gradient: (codes (1, T, d), target (1, R, 29) standardized) -> (d loss / d codes, loss (1,))
+The float decoder's gradient graph (written by `sewingldm export ae`), where the entry has one: what `search_codes`
+improves the encoder's codes of a given pattern with (`code_search.py`).
 """
 
 from __future__ import annotations
@@ -17,10 +21,12 @@ from pathlib import Path
 import numpy as np
 
 from ..pattern import representation as rep
+from ..pattern.metrics import ReconstructionScores
 from ..pattern.postprocess import DecodedPattern, decode_and_validate
 from ..pattern.spec import Specification
 from ..pattern.standardization import FeatureStatistics, destandardize, standardize
-from .models import MODEL_DIR, model_entry, session_options
+from . import code_search
+from .models import MODEL_DIR, ModelUnavailable, model_entry, session_options
 
 AUTOENCODER = "pattern-autoencoder"
 
@@ -36,12 +42,22 @@ def reference_file(files: dict, role: str) -> dict:
 
 
 def latent_space_of(autoencoder) -> dict:
-    """What fixes an auto-encoder's latent space: the float encoder file that makes its codes (its sha256), with
-    its version and latent shape. A generator records the space it learned; the service pairs it with no other."""
+    """The latent space of an installed auto-encoder (`entry_latent_space` of its manifest entry)."""
+    return entry_latent_space(autoencoder.entry)
+
+
+def entry_latent_space(entry: dict) -> dict:
+    """What fixes an auto-encoder's latent space: the float encoder file that first made its codes (its sha256),
+    with that auto-encoder's version and latent shape. A generator records the space it learned; the service pairs
+    it with no other. An auto-encoder fine-tuned on one frozen half of another (a decoder that learned to read the
+    same codes, an encoder that learned to write codes the same decoder reads better) records its parent's space in
+    its entry; one trained from scratch founds its own."""
+    if "latent_space" in entry:
+        return dict(entry["latent_space"])
     return {
-        "autoencoder_version": autoencoder.version,
-        "encoder_sha256": reference_file(autoencoder.entry["files"], "encoder")["sha256"],
-        "latent_shape": list(autoencoder.latent_shape),
+        "autoencoder_version": entry["version"],
+        "encoder_sha256": reference_file(entry["files"], "encoder")["sha256"],
+        "latent_shape": list(entry["latent_shape"]),
     }
 
 
@@ -65,6 +81,9 @@ class PatternAutoEncoderRuntime:
 
         self.encoder = ort.InferenceSession(network("encoder"), options, providers=providers)
         self.decoder = ort.InferenceSession(network("decoder"), options, providers=providers)
+        # The float decoder's gradient graph, which the code search steps with; None for an entry exported without it.
+        self.gradient = (ort.InferenceSession(network("decoder_gradient"), options, providers=providers)
+                         if "decoder_gradient" in files else None)
         self.stats = FeatureStatistics.load(Path(model_dir) / files["statistics"]["path"])
         self.latent_shape = tuple(self.entry["latent_shape"])  # (T, d)
         self.levels = int(self.entry["levels"])
@@ -90,10 +109,53 @@ class PatternAutoEncoderRuntime:
         x = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)
         return self.encoder.run(None, {"edge_features": x})[0]
 
-    def encode_latent(self, spec: Specification) -> np.ndarray:
-        """A specification -> its latent codes (T, d), each value in {-1, ..., 1} in steps of 1/n."""
+    def encode_latent(self, spec: Specification, search_steps: int = 0) -> np.ndarray:
+        """A specification -> its latent codes (T, d), each value in {-1, ..., 1} in steps of 1/n: the encoder's,
+        or with `search_steps` > 0 the codes a search from them finds (`search_codes`) where they decode closer to
+        `spec` than the encoder's (`closest_codes`)."""
         features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
-        return self.quantize(self.encode_features(features[None]))[0]
+        bounded = self.encode_features(features[None])[0]
+        return self.searched_latent(spec, features, bounded, search_steps) if search_steps else self.quantize(bounded)
+
+    def searched_latent(self, spec: Specification, edge_features: np.ndarray, bounded: np.ndarray, steps: int) -> np.ndarray:
+        """The codes (T, d) of `spec` (its raw features (R, 29), the encoder's bounded latent of it (T, d)) after a
+        search of `steps` steps: of the encoder's codes, the search's best after half its steps and its best after
+        all, those that decode closest to `spec` (`closest_codes`). On the validation split, 50 steps: Panel L2
+        0.907 cm with the three, 0.927 with the encoder's and the search's last best alone (docs/results.md)."""
+        searched, half = self.search_codes(edge_features, bounded, steps, keep_at=(steps // 2,))
+        return self.closest_codes(spec, [self.quantize(bounded), half, searched])
+
+    def closest_codes(self, spec: Specification, candidates: list[np.ndarray]) -> np.ndarray:
+        """Of several codes (T, d) of one pattern, the codes whose repaired decoding comes closest to `spec`
+        (`ReconstructionScores.rank`: validity, panel and edge counts and stitches before Panel L2); the first
+        of equals. The search lowers the decoder's training loss, which does not see every repair: on 2 of 268
+        validation patterns its codes decoded with a panel fewer."""
+        def rank(codes: np.ndarray) -> tuple:
+            decoded = self.decode_latent(codes)
+            scores = ReconstructionScores()
+            scores.add(spec, decoded.specification, decoded.valid)
+            return scores.rank()
+
+        distinct = [c for k, c in enumerate(candidates) if not any(np.array_equal(c, b) for b in candidates[:k])]
+        ranks = [rank(codes) for codes in distinct]
+        return distinct[max(range(len(distinct)), key=lambda k: (ranks[k], -k))]
+
+    def search_codes(self, edge_features: np.ndarray, bounded: np.ndarray, steps: int,
+                     keep_at: tuple[int, ...] = ()) -> np.ndarray | tuple[np.ndarray, ...]:
+        """Raw features (R, 29) of a pattern and the encoder's bounded latent of it (T, d) -> the codes (T, d) of
+        least reconstruction loss that `steps` steps of `code_search.search_codes` find; with `keep_at`, also the
+        least-loss codes after each of those steps: (codes, *kept)."""
+        if self.gradient is None:
+            raise ModelUnavailable(f"{self.name} {self.version} has no decoder gradient file to search codes with: "
+                                   "run sewingldm export ae --gradient")
+        target = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)[None]
+
+        def gradient(codes: np.ndarray) -> tuple[np.ndarray, float]:
+            grad, loss = self.gradient.run(None, {"codes": codes[None], "target": target})
+            return grad[0], float(loss[0])
+
+        codes, _, kept = code_search.search_codes(gradient, bounded, self.levels, steps, keep_at=keep_at)
+        return (codes, *kept) if keep_at else codes
 
     def check_latent(self, latent) -> np.ndarray:
         array = np.asarray(latent, dtype=np.float64)
@@ -113,5 +175,5 @@ class PatternAutoEncoderRuntime:
         """Latent (T, d) -> a repaired, validated pattern (or the problems that remain)."""
         return decode_and_validate(self.decode_outputs(self.check_latent(latent)[None])[0])
 
-    def reconstruct(self, spec: Specification) -> DecodedPattern:
-        return self.decode_latent(self.encode_latent(spec))
+    def reconstruct(self, spec: Specification, search_steps: int = 0) -> DecodedPattern:
+        return self.decode_latent(self.encode_latent(spec, search_steps))

@@ -156,8 +156,8 @@ class DenoiserRuntime(DenoiserSessions):
 
 
 def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
-    """A denoiser and an auto-encoder work together only in the latent space the denoiser was trained in: the same
-    encoder file made its training codes, and its slot tokens hold the decoder's latent. Anything else would
+    """A denoiser and an auto-encoder work together only in the latent space the denoiser was trained in (founded by
+    the same encoder file, `entry_latent_space`), and where its slot tokens hold the decoder's latent. Anything else would
     decode noise, so it is refused at load, naming both."""
     from .autoencoder import latent_space_of
     from .models import ModelUnavailable

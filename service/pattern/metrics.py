@@ -80,6 +80,12 @@ class ReconstructionScores:
                 self.panel_l2_sum += float(np.linalg.norm(_shape(ref) - _shape(candidate), axis=1).mean())
         self.stitches_right += len(_stitch_pairs(reference) & _stitch_pairs(decoded))
 
+    def rank(self) -> tuple:
+        """How close one scored pattern came, as a key that sorts closer higher: valid, panel count right, panels
+        with the right edge count, stitches found, then the lower Panel L2 (on a fresh instance, after one `add`)."""
+        return (self.failures == 0, self.panel_count_right, self.edge_count_right, self.stitches_right,
+                -self.panel_l2_sum / max(self.edge_count_right, 1))
+
     def merge(self, other: "ReconstructionScores") -> None:
         """Add another set of running sums to this one (scores over several subsets -> scores over all)."""
         for f in fields(self):

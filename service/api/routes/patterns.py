@@ -5,16 +5,17 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 import numpy as np
-from fastapi import APIRouter, Body, Depends
+from fastapi import APIRouter, Body, Depends, Query
 from fastapi.responses import Response
 
 from ...inference.autoencoder import LatentShapeError, PatternAutoEncoderRuntime
+from ...inference.code_search import MAX_SEARCH_STEPS
 from ...pattern.panel_slots import PanelNameError
 from ...pattern.representation import RepresentationError
 from ...pattern.spec import Specification
 from ...pattern.validation import Problem, validate_document, validate_specification
 from ..dependencies import AdmissionControl, Autoencoder, Deadline, require_api_key
-from ..errors import PatternInvalid, error_responses
+from ..errors import ModelNotLoaded, PatternInvalid, error_responses
 from ..previews import PREVIEW_CONTENT, PreviewOptions, pattern_content, pattern_response, preview_options
 from ..schemas import DecodeRequest, EncodeResponse, ModelRef, ProblemOut, ValidationReport
 
@@ -31,12 +32,21 @@ async def validate(specification: Annotated[dict[str, Any], SPECIFICATION_BODY],
     return ValidationReport(valid=not problems, problems=[ProblemOut(where=p.where, what=p.what) for p in problems])
 
 
+SEARCH_STEPS_QUERY = Query(
+    ge=0, le=MAX_SEARCH_STEPS,
+    description="Steps of the code search that improves the encoder's codes against the decoder, about 12 ms each on "
+                "2 cores; the searched codes are returned only where they decode closer to the pattern. 0: the "
+                "encoder's codes alone, within a few ms. On the validation split, 50 steps (what sewingldm reconstruct "
+                "takes) bring Panel L2 from 1.42 to 0.91 cm.")
+
+
 @router.post("/encode", response_model=EncodeResponse, responses=error_responses(401, 413, 422, 503, 504))
 async def encode(specification: Annotated[Specification, SPECIFICATION_BODY], autoencoder: Autoencoder,
-                 admission: AdmissionControl, deadline: Deadline) -> Response:
+                 admission: AdmissionControl, deadline: Deadline,
+                 search_steps: Annotated[int, SEARCH_STEPS_QUERY] = 0) -> Response:
     """A valid pattern -> its latent codes under the auto-encoder (an invalid one: 422 with its problems)."""
-    latent = await admission.run(deadline, encode_specification, autoencoder, specification)  # (T, d)
-    response = EncodeResponse(latent=latent.tolist(), shape=latent.shape,
+    latent = await admission.run(deadline, encode_specification, autoencoder, specification, search_steps)  # (T, d)
+    response = EncodeResponse(latent=latent.tolist(), shape=latent.shape, search_steps=search_steps,
                               model=ModelRef(name=autoencoder.name, version=autoencoder.version))
     # Serialized here, once: returned as a model, FastAPI would validate its 1,872 floats again first.
     return Response(response.model_dump_json(), media_type="application/json")
@@ -56,12 +66,15 @@ async def decode(body: DecodeRequest, preview: Annotated[PreviewOptions, Depends
     return pattern_response(content, preview)
 
 
-def encode_specification(autoencoder: PatternAutoEncoderRuntime, spec: Specification) -> np.ndarray:
+def encode_specification(autoencoder: PatternAutoEncoderRuntime, spec: Specification, search_steps: int = 0) -> np.ndarray:
+    if search_steps and autoencoder.gradient is None:
+        raise ModelNotLoaded(f"{autoencoder.name} {autoencoder.version} has no decoder gradient to search codes with; "
+                             "search_steps=0 encodes without it")
     problems = validate_specification(spec)
     if problems:
         raise PatternInvalid("the pattern is invalid", problems)
     try:
-        return autoencoder.encode_latent(spec)  # (T, d)
+        return autoencoder.encode_latent(spec, search_steps)  # (T, d)
     except (RepresentationError, PanelNameError) as error:  # valid, but outside what the representation holds
         raise PatternInvalid("the pattern is valid but the auto-encoder cannot represent it",
                              [Problem("pattern.panels", str(error))]) from None

@@ -1,0 +1,77 @@
+"""The code search: Adam steps on the pre-quantization latent, straight through the rounding, best codes kept."""
+
+import numpy as np
+import pytest
+
+from service.inference.code_search import quantize, search_codes
+
+LEVELS = 2
+
+
+def quadratic_towards(goal: np.ndarray):
+    """The gradient of ||codes - goal||^2, and the loss: a decoder whose best codes are `goal`."""
+    def gradient(codes):
+        return 2 * (codes - goal), float(((codes - goal) ** 2).sum())
+
+    return gradient
+
+
+def test_the_search_walks_the_codes_to_the_best_ones_across_rounding_steps():
+    rng = np.random.default_rng(0)
+    goal = quantize(rng.standard_normal((12, 6)) * 2, LEVELS)  # (T, d) on the grid
+    start = np.clip(goal + rng.choice([-0.5, 0.5], goal.shape), -1, 1) * 0.9  # most values a level away
+    codes, losses, _ = search_codes(quadratic_towards(goal), start, LEVELS, steps=60)
+    assert losses[0] > 1.0  # the encoder's codes, scored first
+    np.testing.assert_array_equal(codes, goal)
+    assert len(losses) == 61 and min(losses) == 0.0
+    assert set(np.unique(codes)) <= {-1.0, -0.5, 0.0, 0.5, 1.0}
+
+
+def test_zero_steps_give_the_encoders_codes():
+    bounded = np.linspace(-0.99, 0.99, 36).reshape(6, 6).astype(np.float32)
+    codes, losses, _ = search_codes(quadratic_towards(np.zeros((6, 6))), bounded, LEVELS, steps=0)
+    np.testing.assert_array_equal(codes, quantize(np.arctanh(bounded), LEVELS))
+    np.testing.assert_array_equal(codes, np.round(bounded * LEVELS) / LEVELS)
+    assert len(losses) == 1
+
+
+def test_the_search_never_returns_codes_worse_than_the_encoders():
+    goal = np.full((4, 6), 0.5)
+    start = np.full((4, 6), 0.5, dtype=np.float32)  # already the best codes
+
+    def misleading(codes):  # a gradient that points away from the best codes
+        _, loss = quadratic_towards(goal)(codes)
+        return -np.ones_like(codes), loss
+
+    codes, losses, _ = search_codes(misleading, start, LEVELS, steps=30)
+    assert losses[-1] > losses[0]  # the steps went uphill
+    np.testing.assert_array_equal(codes, quantize(np.arctanh(start), LEVELS))
+
+
+def test_the_search_is_deterministic_and_takes_bounded_latents_at_the_ends():
+    goal = np.zeros((3, 6))
+    start = np.array([[1.0, -1.0, 0.2, 0.7, -0.3, 0.0]] * 3, dtype=np.float32)  # |bounded| = 1: z would be infinite
+    first, losses_a, _ = search_codes(quadratic_towards(goal), start, LEVELS, steps=40)
+    again, losses_b, _ = search_codes(quadratic_towards(goal), start, LEVELS, steps=40)
+    np.testing.assert_array_equal(first, again)
+    assert losses_a == losses_b and np.isfinite(losses_a).all()
+    assert losses_a[-1] < losses_a[0]
+
+
+@pytest.mark.parametrize("levels", [1, 3])
+def test_codes_stay_on_the_grid_of_any_level_count(levels):
+    rng = np.random.default_rng(1)
+    codes, _, _ = search_codes(quadratic_towards(np.zeros((5, 6))), np.tanh(rng.standard_normal((5, 6))), levels, steps=5)
+    assert np.allclose(codes * levels, np.round(codes * levels)) and np.abs(codes).max() <= 1
+
+
+def test_the_codes_kept_along_the_way_are_the_best_of_a_shorter_search():
+    rng = np.random.default_rng(2)
+    goal = quantize(rng.standard_normal((8, 6)) * 2, LEVELS)
+    start = np.tanh(rng.standard_normal((8, 6))).astype(np.float32)
+    codes, losses, (after_5, after_20) = search_codes(quadratic_towards(goal), start, LEVELS, steps=40, keep_at=(5, 20))
+    for k, kept in ((5, after_5), (20, after_20)):
+        shorter, shorter_losses, _ = search_codes(quadratic_towards(goal), start, LEVELS, steps=k)
+        np.testing.assert_array_equal(kept, shorter)
+        assert shorter_losses == losses[: k + 1]
+    assert quadratic_towards(goal)(codes)[1] <= quadratic_towards(goal)(after_20)[1] <= quadratic_towards(goal)(after_5)[1]
