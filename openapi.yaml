@@ -241,7 +241,7 @@ paths:
           maximum: 200
           minimum: 0
           description: 'Steps of the code search that improves the encoder''s codes against
-            the decoder, about 12 ms each on 2 cores; the searched codes are
+            the decoder, about 15 ms each on 2 cores; the searched codes are
             returned only where they decode closer to the pattern. 0: the
             encoder''s codes alone, within a few ms. On the validation split, 50
             steps (what sewingldm reconstruct takes) bring Panel L2 from 1.42 to
@@ -249,7 +249,7 @@ paths:
           default: 0
           title: Search Steps
         description: 'Steps of the code search that improves the encoder''s codes against the
-          decoder, about 12 ms each on 2 cores; the searched codes are returned
+          decoder, about 15 ms each on 2 cores; the searched codes are returned
           only where they decode closer to the pattern. 0: the encoder''s codes
           alone, within a few ms. On the validation split, 50 steps (what
           sewingldm reconstruct takes) bring Panel L2 from 1.42 to 0.91 cm.'

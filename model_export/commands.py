@@ -152,10 +152,11 @@ def cmd_export(args) -> int:
         print(f"decoder gradient parity torch vs onnx: {entry['code_search']['parity']}")
     else:
         entry = export_autoencoder(args.ckpt or "runs/ae/ckpt.pt", args.model_dir, version)
-        if Path(args.data).is_dir():  # a new latent space: its empty slot with it
-            entry = export_empty_slot(args.model_dir, args.data)
-        else:
-            print(f"no data at {args.data}: the entry has no empty-slot latent; run sewingldm export empty-slot --data DIR")
+        if "empty_slot_latent" not in entry:  # a new latent space (a fine-tune of one half keeps its parent's slot)
+            if Path(args.data).is_dir():
+                entry = export_empty_slot(args.model_dir, args.data)
+            else:
+                print(f"no data at {args.data}: the entry has no empty-slot latent; run sewingldm export empty-slot --data DIR")
     print(f"exported {entry['name']} {entry['version']}: latent {entry['latent_shape']}, files "
           + ", ".join(f"{role} {item['path']} ({item['sha256'][:12]})" for role, item in entry["files"].items()))
     return 0

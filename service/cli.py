@@ -157,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model-dir", default=None, help="a folder with manifest.json (default: the installed models)")
     p.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS,
                    help="steps of the code search that improves the encoder's codes of each pattern against the decoder "
-                        "(0: the encoder's codes, about 4 ms; each step about 12 ms on 2 cores)")
+                        "(0: the encoder's codes, about 4 ms; each step about 15 ms on 2 cores)")
     p.set_defaults(run=cmd_reconstruct)
 
     p = commands.add_parser("serve", help="serve the HTTP API (HOST, PORT, WORKERS, MAX_CONCURRENCY, ORT_THREADS from the environment)")

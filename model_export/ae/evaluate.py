@@ -10,42 +10,30 @@ from tqdm import tqdm
 from model_export.data import Sample
 from service.inference.autoencoder import PatternAutoEncoderRuntime
 from service.pattern.metrics import ReconstructionScores, codebook_usage
-from service.pattern.postprocess import decode_and_validate
-from service.pattern.representation import RepresentationError, encode_pattern
+from service.pattern.representation import RepresentationError
 from service.pattern.spec import SpecificationError
 
 
-def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sample], batch_size: int = 32,
-                         search_steps: int = 0) -> dict:
-    """Reconstruct every sample and score it; returns the metrics, codebook usage and failures. `search_steps` > 0:
-    each pattern encoded alone and its codes searched (`encode_latent`), as /encode and `sewingldm reconstruct` do;
-    0: the encoder run on batches of `batch_size` (its int8 activations are quantized per batch, so a few codes differ from
-    a pattern's encoded alone: Panel L2 1.432 cm against 1.423 on the validation split)."""
+def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sample], search_steps: int = 0) -> dict:
+    """Reconstruct every sample and score it; returns the metrics, codebook usage and failures. Each pattern is
+    encoded (with `search_steps` of the code search) and decoded alone, as /encode, /decode and `sewingldm
+    reconstruct` run them: the int8 networks quantize their activations per call, so a batch of 32 decodes a little
+    otherwise (before session 26 the figures were batched: Panel L2 1.432 cm on the validation split, 1.423 alone)."""
     scores = ReconstructionScores()
     codes_all, skipped = [], []
-    for start in tqdm(range(0, len(samples), batch_size), desc="evaluate ae", unit="batch", disable=not sys.stderr.isatty()):
-        batch, specs, features = samples[start : start + batch_size], [], []
-        for sample in batch:
-            try:
-                spec = sample.load_pattern()
-                features.append(encode_pattern(spec, max_edges=runtime.max_edges).edge_features)
-                specs.append((sample.sample_id, spec))
-            except (SpecificationError, RepresentationError):
-                skipped.append(sample.sample_id)
-        if not specs:
+    for sample in tqdm(samples, desc="evaluate ae", unit="pattern", disable=not sys.stderr.isatty()):
+        try:
+            spec = sample.load_pattern()
+            codes = runtime.encode_latent(spec, search_steps)  # (T, d)
+        except (SpecificationError, RepresentationError):
+            skipped.append(sample.sample_id)
             continue
-        if search_steps:
-            codes = np.stack([runtime.encode_latent(spec, search_steps) for _, spec in specs])  # (B, T, d)
-        else:
-            codes = runtime.quantize(runtime.encode_features(np.stack(features)))
         codes_all.append(codes)
-        outputs = runtime.decode_outputs(codes)
-        for (sample_id, spec), output in zip(specs, outputs):
-            decoded = decode_and_validate(output)
-            scores.add(spec, decoded.specification, decoded.valid, sample_id)
+        decoded = runtime.decode_latent(codes)
+        scores.add(spec, decoded.specification, decoded.valid, sample.sample_id)
     summary = scores.summary()
     if codes_all:
-        used, usage = codebook_usage(np.concatenate(codes_all), runtime.levels)
+        used, usage = codebook_usage(np.stack(codes_all), runtime.levels)
         summary.update(codebook_used=float(used), codebook_usage=usage)
     summary["skipped"] = float(len(skipped))
     return {"metrics": summary, "failures": scores.failure_ids, "skipped": skipped}

@@ -5,6 +5,10 @@
 # 32 patterns' Panel L2 from 1.81 to 0.82 cm and Transl L2 from 2.03 to 0.64 cm: the decoder can draw the patterns far
 # more precisely than the encoder asks it to. This run teaches the encoder those codes. The decoder is frozen, so what
 # each code means, the empty-slot codes and the generator trained in this latent space all stay as they are.
+# Run in session 26 and stopped at step 1,000 (17 minutes), not shipped: the training loss was 0.31-0.33 from the
+# start and the validation loss 1.36, 1.43, 1.36, 1.35 at steps 250-1,000 (docs/ae_encoder_refit_training.png). The
+# encoder fits its training patterns already; it does not generalize, and more steps on them do not make it. The
+# service searches the codes of each given pattern instead (service/inference/code_search.py, docs/results.md).
 data_dirs: ["../shared/data/garmentcodedata"]
 out_dir: runs/ae_encoder_refit
 model: AE-S

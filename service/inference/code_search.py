@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 # `sewingldm reconstruct` and `sewingldm evaluate ae`, unless asked otherwise (docs/results.md, session 26). /encode
-# searches only when asked (`search_steps`): each step costs about 12 ms, and /encode answers within 10 ms.
+# searches only when asked (`search_steps`): each step costs about 15 ms, and /encode answers within 10 ms.
 OFFLINE_SEARCH_STEPS = 50
 MAX_SEARCH_STEPS = 200
 LEARNING_RATE = 0.05  # on z; a code moves one level after a few steps of a steady gradient

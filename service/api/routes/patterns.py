@@ -34,7 +34,7 @@ async def validate(specification: Annotated[dict[str, Any], SPECIFICATION_BODY],
 
 SEARCH_STEPS_QUERY = Query(
     ge=0, le=MAX_SEARCH_STEPS,
-    description="Steps of the code search that improves the encoder's codes against the decoder, about 12 ms each on "
+    description="Steps of the code search that improves the encoder's codes against the decoder, about 15 ms each on "
                 "2 cores; the searched codes are returned only where they decode closer to the pattern. 0: the "
                 "encoder's codes alone, within a few ms. On the validation split, 50 steps (what sewingldm reconstruct "
                 "takes) bring Panel L2 from 1.42 to 0.91 cm.")
