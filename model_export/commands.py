@@ -170,13 +170,15 @@ def cmd_evaluate(args) -> int:
     from service.inference.autoencoder import PatternAutoEncoderRuntime
 
     from service.inference.code_search import OFFLINE_SEARCH_STEPS
+    from service.inference.models import ModelUnavailable
 
     samples = selected_samples(args)
     runtime = PatternAutoEncoderRuntime(args.model_dir)
     steps = OFFLINE_SEARCH_STEPS if args.search_steps is None else args.search_steps
-    if steps < 0 or (steps and runtime.gradient is None):
-        print(f"--search-steps {steps}: " + ("must be 0 or more" if steps < 0 else
-              f"{runtime.name} {runtime.version} has no decoder gradient; run sewingldm export ae --gradient"), file=sys.stderr)
+    try:
+        runtime.check_search(steps)
+    except (ValueError, ModelUnavailable) as error:
+        print(f"--search-steps {steps}: {error}", file=sys.stderr)
         return 2
     result = evaluate_autoencoder(runtime, samples, search_steps=steps)
     result["metrics"]["search_steps"] = float(steps)
@@ -272,7 +274,7 @@ def register(commands) -> None:
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
     p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
     p.add_argument("--search-steps", type=int, default=None,
-                   help="ae: steps of the code search per pattern, as /encode takes them (default: /encode's; 0: the encoder's codes)")
+                   help="ae: steps of the code search per pattern, as /encode takes them (default: sewingldm reconstruct's, 50; 0: the encoder's codes)")
     p.add_argument("--no-grade", action="store_true", help="generate: the draws not graded to the sample's body (the rest as served)")
     p.set_defaults(run=cmd_evaluate)
 

@@ -96,12 +96,10 @@ def cmd_reconstruct(args) -> int:
     except ModelUnavailable as error:
         print(f"cannot load the auto-encoder: {error}", file=sys.stderr)
         return 2
-    if args.search_steps < 0:
-        print(f"--search-steps must be 0 or more, not {args.search_steps}", file=sys.stderr)
-        return 2
-    if args.search_steps and runtime.gradient is None:
-        print(f"{runtime.name} {runtime.version} has no decoder gradient to search codes with: pass --search-steps 0 "
-              "or run sewingldm export ae --gradient", file=sys.stderr)
+    try:
+        runtime.check_search(args.search_steps)
+    except (ValueError, ModelUnavailable) as error:
+        print(f"--search-steps {args.search_steps}: {error}", file=sys.stderr)
         return 2
     files = specification_files(Path(args.dir))
     out_dir = Path(args.out)

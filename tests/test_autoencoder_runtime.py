@@ -90,3 +90,28 @@ def test_the_empty_slot_export_writes_the_mode_of_the_empty_slots_codes_into_the
     np.testing.assert_array_equal(written, expected)
     installed = read_manifest()["models"]["pattern-autoencoder"]
     assert {k: v for k, v in entry.items() if k != "empty_slot_latent"} == {k: v for k, v in installed.items() if k != "empty_slot_latent"}
+
+
+def test_reconstruct_refuses_a_negative_search_naming_the_option(tmp_path, capsys):
+    assert main(["reconstruct", str(tmp_path), "--out", str(tmp_path / "out"), "--search-steps", "-1"]) == 2
+    assert "--search-steps -1: search steps must be 0 or more" in capsys.readouterr().err
+
+
+@needs_shared_data
+def test_the_code_search_decodes_real_patterns_as_close_or_closer_than_the_encoders_codes(runtime):
+    from service.pattern.metrics import ReconstructionScores
+
+    closer = 0
+    for folder in sorted(GARMENTCODEDATA.iterdir())[:4]:
+        spec = load_specification(folder / f"{folder.name}_specification.json")
+        ranks, l2 = [], []
+        for steps in (0, 20):
+            codes, decoded = runtime.encode_and_decode(spec, steps)
+            np.testing.assert_array_equal(codes, runtime.encode_latent(spec, steps))  # the same codes either way
+            scores = ReconstructionScores()
+            scores.add(spec, decoded.specification, decoded.valid)
+            ranks.append(scores.rank())
+            l2.append(scores.summary()["panel_l2_cm"])
+        assert ranks[1] >= ranks[0], folder.name
+        closer += l2[1] < l2[0]
+    assert closer >= 2  # the search finds closer codes for most patterns, not only equal ones

@@ -111,34 +111,52 @@ class PatternAutoEncoderRuntime:
 
     def encode_latent(self, spec: Specification, search_steps: int = 0) -> np.ndarray:
         """A specification -> its latent codes (T, d), each value in {-1, ..., 1} in steps of 1/n: the encoder's,
-        or with `search_steps` > 0 the codes a search from them finds (`search_codes`) where they decode closer to
-        `spec` than the encoder's (`closest_codes`)."""
+        or with `search_steps` > 0 the codes a search from them finds where they decode closer to `spec`
+        (`encode_and_decode`)."""
+        if search_steps:
+            return self.encode_and_decode(spec, search_steps)[0]
+        features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
+        return self.quantize(self.encode_features(features[None]))[0]
+
+    def encode_and_decode(self, spec: Specification, search_steps: int = 0) -> tuple[np.ndarray, DecodedPattern]:
+        """A specification -> its codes (T, d) and their repaired, validated decoding. With `search_steps` > 0 the
+        codes are, of the encoder's, the search's best after half its steps and its best after all, those that
+        decode closest to `spec` (`closest_codes`). On the validation split, 50 steps: Panel L2 0.907 cm with the
+        three, 0.927 with the encoder's and the search's last best alone (docs/results.md)."""
         features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
         bounded = self.encode_features(features[None])[0]
-        return self.searched_latent(spec, features, bounded, search_steps) if search_steps else self.quantize(bounded)
+        encoded = self.quantize(bounded)
+        if not search_steps:
+            return encoded, self.decode_latent(encoded)
+        searched, half = self.search_codes(features, bounded, search_steps, keep_at=(search_steps // 2,))
+        return self.closest_codes(spec, [encoded, half, searched])
 
-    def searched_latent(self, spec: Specification, edge_features: np.ndarray, bounded: np.ndarray, steps: int) -> np.ndarray:
-        """The codes (T, d) of `spec` (its raw features (R, 29), the encoder's bounded latent of it (T, d)) after a
-        search of `steps` steps: of the encoder's codes, the search's best after half its steps and its best after
-        all, those that decode closest to `spec` (`closest_codes`). On the validation split, 50 steps: Panel L2
-        0.907 cm with the three, 0.927 with the encoder's and the search's last best alone (docs/results.md)."""
-        searched, half = self.search_codes(edge_features, bounded, steps, keep_at=(steps // 2,))
-        return self.closest_codes(spec, [self.quantize(bounded), half, searched])
-
-    def closest_codes(self, spec: Specification, candidates: list[np.ndarray]) -> np.ndarray:
+    def closest_codes(self, spec: Specification, candidates: list[np.ndarray]) -> tuple[np.ndarray, DecodedPattern]:
         """Of several codes (T, d) of one pattern, the codes whose repaired decoding comes closest to `spec`
-        (`ReconstructionScores.rank`: validity, panel and edge counts and stitches before Panel L2); the first
-        of equals. The search lowers the decoder's training loss, which does not see every repair: on 2 of 268
-        validation patterns its codes decoded with a panel fewer."""
-        def rank(codes: np.ndarray) -> tuple:
-            decoded = self.decode_latent(codes)
-            scores = ReconstructionScores()
-            scores.add(spec, decoded.specification, decoded.valid)
-            return scores.rank()
-
+        (`ReconstructionScores.rank`: validity, panel and edge counts and stitches before Panel L2), and that
+        decoding; the first of equals. The search lowers the decoder's training loss, which does not see every
+        repair: on 2 of 268 validation patterns its codes decoded with a panel fewer."""
         distinct = [c for k, c in enumerate(candidates) if not any(np.array_equal(c, b) for b in candidates[:k])]
-        ranks = [rank(codes) for codes in distinct]
-        return distinct[max(range(len(distinct)), key=lambda k: (ranks[k], -k))]
+        decoded = [self.decode_latent(codes) for codes in distinct]
+        ranks = []
+        for pattern in decoded:
+            scores = ReconstructionScores()
+            scores.add(spec, pattern.specification, pattern.valid)
+            ranks.append(scores.rank())
+        best = max(range(len(distinct)), key=lambda k: (ranks[k], -k))
+        return distinct[best], decoded[best]
+
+    def check_search(self, steps: int) -> None:
+        """Raise ValueError for a negative step count, ModelUnavailable where a search is asked of an entry
+        without the decoder's gradient: before a request or a command starts its work."""
+        if steps < 0:
+            raise ValueError(f"search steps must be 0 or more, not {steps}")
+        if steps and self.gradient is None:
+            raise self._missing_gradient()
+
+    def _missing_gradient(self) -> ModelUnavailable:
+        return ModelUnavailable(f"{self.name} {self.version} has no decoder gradient to search codes with: search 0 "
+                                "steps, or run sewingldm export ae --gradient")
 
     def search_codes(self, edge_features: np.ndarray, bounded: np.ndarray, steps: int,
                      keep_at: tuple[int, ...] = ()) -> np.ndarray | tuple[np.ndarray, ...]:
@@ -146,8 +164,7 @@ class PatternAutoEncoderRuntime:
         least reconstruction loss that `steps` steps of `code_search.search_codes` find; with `keep_at`, also the
         least-loss codes after each of those steps: (codes, *kept)."""
         if self.gradient is None:
-            raise ModelUnavailable(f"{self.name} {self.version} has no decoder gradient file to search codes with: "
-                                   "run sewingldm export ae --gradient")
+            raise self._missing_gradient()
         target = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)[None]
 
         def gradient(codes: np.ndarray) -> tuple[np.ndarray, float]:
@@ -176,4 +193,4 @@ class PatternAutoEncoderRuntime:
         return decode_and_validate(self.decode_outputs(self.check_latent(latent)[None])[0])
 
     def reconstruct(self, spec: Specification, search_steps: int = 0) -> DecodedPattern:
-        return self.decode_latent(self.encode_latent(spec, search_steps))
+        return self.encode_and_decode(spec, search_steps)[1]

@@ -10,6 +10,7 @@ from fastapi.responses import Response
 
 from ...inference.autoencoder import LatentShapeError, PatternAutoEncoderRuntime
 from ...inference.code_search import MAX_SEARCH_STEPS
+from ...inference.models import ModelUnavailable
 from ...pattern.panel_slots import PanelNameError
 from ...pattern.representation import RepresentationError
 from ...pattern.spec import Specification
@@ -67,9 +68,10 @@ async def decode(body: DecodeRequest, preview: Annotated[PreviewOptions, Depends
 
 
 def encode_specification(autoencoder: PatternAutoEncoderRuntime, spec: Specification, search_steps: int = 0) -> np.ndarray:
-    if search_steps and autoencoder.gradient is None:
-        raise ModelNotLoaded(f"{autoencoder.name} {autoencoder.version} has no decoder gradient to search codes with; "
-                             "search_steps=0 encodes without it")
+    try:
+        autoencoder.check_search(search_steps)  # the query's bounds keep it at 0 or more
+    except ModelUnavailable as error:
+        raise ModelNotLoaded(f"{error} (search_steps=0 encodes without it)") from None
     problems = validate_specification(spec)
     if problems:
         raise PatternInvalid("the pattern is invalid", problems)
