@@ -269,7 +269,7 @@ def test_export_writes_the_decoders_gradient_which_matches_torchs_and_the_search
 
     searched, losses, _ = code_search.search_codes(gradient, bounded, runtime.levels, steps=20)
     assert min(losses) < losses[0] and gradient(searched)[1] == min(losses)
-    np.testing.assert_array_equal(runtime.search_codes(features, bounded, 20), searched)
+    np.testing.assert_array_equal(runtime.search_codes(features, bounded, 20)[0], searched)
     # encode_latent keeps, of the encoder's and the searched codes, those that decode closer to the pattern
     assert any(np.array_equal(runtime.encode_latent(spec, 20), c) for c in (codes, searched))
     np.testing.assert_array_equal(runtime.encode_latent(spec), codes)

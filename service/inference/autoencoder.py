@@ -25,7 +25,6 @@ from ..pattern.metrics import ReconstructionScores
 from ..pattern.postprocess import DecodedPattern, decode_and_validate
 from ..pattern.spec import Specification
 from ..pattern.standardization import FeatureStatistics, destandardize, standardize
-from . import code_search
 from .models import MODEL_DIR, ModelUnavailable, model_entry, session_options
 
 AUTOENCODER = "pattern-autoencoder"
@@ -128,7 +127,7 @@ class PatternAutoEncoderRuntime:
         encoded = self.quantize(bounded)
         if not search_steps:
             return encoded, self.decode_latent(encoded)
-        searched, half = self.search_codes(features, bounded, search_steps, keep_at=(search_steps // 2,))
+        searched, (half,) = self.search_codes(features, bounded, search_steps, keep_at=(search_steps // 2,))
         return self.closest_codes(spec, [encoded, half, searched])
 
     def closest_codes(self, spec: Specification, candidates: list[np.ndarray]) -> tuple[np.ndarray, DecodedPattern]:
@@ -159,10 +158,12 @@ class PatternAutoEncoderRuntime:
                                 "steps, or run sewingldm export ae --gradient")
 
     def search_codes(self, edge_features: np.ndarray, bounded: np.ndarray, steps: int,
-                     keep_at: tuple[int, ...] = ()) -> np.ndarray | tuple[np.ndarray, ...]:
+                     keep_at: tuple[int, ...] = ()) -> tuple[np.ndarray, list[np.ndarray]]:
         """Raw features (R, 29) of a pattern and the encoder's bounded latent of it (T, d) -> the codes (T, d) of
-        least reconstruction loss that `steps` steps of `code_search.search_codes` find; with `keep_at`, also the
-        least-loss codes after each of those steps: (codes, *kept)."""
+        least reconstruction loss that `steps` steps of `code_search.search_codes` find, and the least-loss codes
+        after each step of `keep_at`."""
+        from . import code_search  # it rounds with this module's quantize_latent, so it imports this module
+
         if self.gradient is None:
             raise self._missing_gradient()
         target = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)[None]
@@ -172,7 +173,7 @@ class PatternAutoEncoderRuntime:
             return grad[0], float(loss[0])
 
         codes, _, kept = code_search.search_codes(gradient, bounded, self.levels, steps, keep_at=keep_at)
-        return (codes, *kept) if keep_at else codes
+        return codes, kept
 
     def check_latent(self, latent) -> np.ndarray:
         array = np.asarray(latent, dtype=np.float64)

@@ -14,6 +14,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .autoencoder import quantize_latent
+
 # `sewingldm reconstruct` and `sewingldm evaluate ae`, unless asked otherwise (docs/results.md, session 26). /encode
 # searches only when asked (`search_steps`): each step costs about 15 ms, and /encode answers within 10 ms.
 OFFLINE_SEARCH_STEPS = 50
@@ -28,8 +30,8 @@ GradientFn = Callable[[np.ndarray], tuple[np.ndarray, float]]
 
 
 def quantize(z: np.ndarray, levels: int) -> np.ndarray:
-    """round(n tanh z) / n: the codes of a pre-quantization latent (T, d)."""
-    return (np.round(np.tanh(z) * levels) / levels).astype(np.float32)
+    """round(n tanh z) / n: the codes of a pre-quantization latent (T, d), the runtime's FSQ rounding of tanh z."""
+    return quantize_latent(np.tanh(z), levels).astype(np.float32)
 
 
 def search_codes(gradient: GradientFn, bounded: np.ndarray, levels: int, steps: int,
