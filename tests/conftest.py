@@ -13,6 +13,12 @@ from service.pattern.spec import Specification, parse_specification
 SHARED_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 GARMENTCODEDATA = SHARED_DATA / "garmentcodedata"
 GARMENTCODE = SHARED_DATA / "garmentcode"
+INSTALLED_MANIFEST = Path(__file__).resolve().parents[1] / "service" / "models" / "manifest.json"
+
+
+def installed_version(name: str) -> str:
+    """The version of a model as the committed manifest installs it: what the service must report serving."""
+    return json.loads(INSTALLED_MANIFEST.read_text(encoding="utf-8"))["models"][name]["version"]
 
 needs_shared_data = pytest.mark.skipif(
     not GARMENTCODEDATA.is_dir(), reason="the real GarmentCodeData samples (../shared/data/garmentcodedata) are not on this machine"

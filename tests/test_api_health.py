@@ -8,6 +8,7 @@ import re
 import pytest
 
 from api_support import serving
+from conftest import installed_version
 from service.api.logs import JsonFormatter
 
 
@@ -26,7 +27,7 @@ def test_readyz_lists_the_loaded_auto_encoder(client):
     assert response.status_code == 200
     body = response.json()
     assert body["status"] == "ready"
-    assert {"name": "pattern-autoencoder", "version": "1.2.0"} in body["models"]
+    assert {"name": "pattern-autoencoder", "version": installed_version("pattern-autoencoder")} in body["models"]
 
 
 def test_readyz_is_503_when_the_auto_encoder_is_not_installed(tmp_path):
@@ -44,7 +45,7 @@ def test_readyz_is_503_when_the_auto_encoder_is_not_installed(tmp_path):
 def test_models_lists_name_version_sha256_latent_shape_and_conditions(client):
     models = {m["name"]: m for m in client.get("/v1/models").json()["models"]}
     autoencoder = models["pattern-autoencoder"]
-    assert autoencoder["version"] == "1.2.0"
+    assert autoencoder["version"] == installed_version("pattern-autoencoder")
     assert autoencoder["latent_shape"] == [312, 6]
     assert set(autoencoder["sha256"]) == {"encoder", "encoder_float", "decoder", "decoder_float", "decoder_gradient", "statistics"}
     assert all(re.fullmatch(r"[0-9a-f]{64}", digest) for digest in autoencoder["sha256"].values())

@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from api_support import serving
-from conftest import make_skirt_document, shared_specification_files
+from conftest import installed_version, make_skirt_document, shared_specification_files
 
 LATENT_SHAPE = [312, 6]
 
@@ -48,7 +48,7 @@ def test_encode_returns_the_latent_its_shape_and_the_model(client, skirt_documen
     assert body["shape"] == LATENT_SHAPE
     assert [len(body["latent"]), len(body["latent"][0])] == LATENT_SHAPE
     assert {v for row in body["latent"] for v in row} <= {-1.0, -0.5, 0.0, 0.5, 1.0}  # the FSQ grid (2 levels)
-    assert body["model"] == {"name": "pattern-autoencoder", "version": "1.2.0"}
+    assert body["model"] == {"name": "pattern-autoencoder", "version": installed_version("pattern-autoencoder")}
 
 
 def test_encode_gives_the_encoders_codes_and_searches_codes_that_decode_as_close_or_closer_when_asked(client):
@@ -180,9 +180,10 @@ def test_decode_of_an_unknown_field_or_wrong_type_is_422(client):
 
 
 def test_decode_never_returns_a_pattern_that_is_invalid_after_repair(client):
-    # Codes drawn at random from the grid, one of the few draws whose decoding stays invalid (a cuff of 0.5 cm^2).
-    # (A constant latent, [[-1] * 6] * 312, was one until a panel in a slot its bottom lacks was dropped at decoding.)
-    latent = np.random.default_rng(1).choice([-1.0, -0.5, 0.0, 0.5, 1.0], size=(312, 6)).tolist()
+    # Codes drawn at random from the grid, one of the few draws whose decoding stays invalid (auto-encoder 1.3.0: a
+    # gore of 0.3 cm^2; seed 1 was one for 1.2.0's decoder, a cuff of 0.5 cm^2). (A constant latent, [[-1] * 6] * 312,
+    # was one until a panel in a slot its bottom lacks was dropped at decoding.)
+    latent = np.random.default_rng(9).choice([-1.0, -0.5, 0.0, 0.5, 1.0], size=(312, 6)).tolist()
     response = client.post("/decode", json={"latent": latent})
     found = problems(response)
     assert "not valid even after repair" in response.json()["detail"]

@@ -11,7 +11,7 @@ from model_export.ae.export import (
 )
 from model_export.ae.losses import autoencoder_losses, closed_loop_vertex_errors
 from model_export.ae.model import AE_Tiny, PatternAutoEncoder, fsq
-from model_export.ae.train import TrainConfig, stitch_pair_rows, train
+from model_export.ae.train import PreparedSplit, TrainConfig, stitch_pair_rows, train, within_range
 from service.pattern import representation as rep
 from service.pattern.spec import parse_specification
 from service.pattern.standardization import compute_statistics, standardize
@@ -146,6 +146,17 @@ def test_training_with_the_vertex_and_placement_losses_weighted_records_them(tmp
     for term in ("vertex", "placement"):
         assert all(np.isfinite(row[term]) for row in history if term in row)
         assert any(term in row for row in history if row.get("split") == "val")
+
+
+def test_patterns_beyond_the_standardized_range_are_left_out_with_their_pairs():
+    x, pairs, _ = _skirt_batch()
+    wide = x.clone()
+    wide[0, 0, 0] = 40.0  # one edge vector 40 standard deviations long: a panel metres wide
+    split = PreparedSplit(["plain", "wide", "plain2"], torch.cat([x, wide, x]), torch.cat([pairs, pairs + 1, pairs]))
+    kept, left_out = within_range(split, 16.5)
+    assert kept.ids == ["plain", "plain2"] and left_out == ["wide"]
+    assert torch.equal(kept.features, torch.cat([x, x])) and torch.equal(kept.pairs, torch.cat([pairs, pairs]))
+    assert within_range(split, 50.0)[1] == []
 
 
 def test_unknown_config_keys_are_rejected(tmp_path):

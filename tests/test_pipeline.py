@@ -390,7 +390,7 @@ def test_the_installed_denoiser_reads_its_conditions_once_per_request(generators
     assert np.abs(first[0] - first[1]).max() > 1e-3  # the prompt and the empty prompt still differ
 
 
-def test_patterns_are_graded_to_the_body_asked_for(generators):
+def test_patterns_are_graded_to_the_body_asked_for(generators, monkeypatch):
     from service.pattern.geometry import labelled_length
 
     checked, _ = generators
@@ -398,10 +398,14 @@ def test_patterns_are_graded_to_the_body_asked_for(generators):
         pytest.skip("the installed denoiser is not graded to the body (no body_grading in its manifest entry)")
     prompt = "a knee-length pencil skirt with a straight waistband"
     waists = {}
+    draws = counted_draws(checked, monkeypatch)
     for waist in (65.0, 105.0):
         for grade in (True, False):
-            spec = checked.generate(GenerationRequest(prompt=prompt, body={"waist": waist}, seed=0, steps=6, grade=grade))[0]
+            # Seed 1: through auto-encoder 1.3.0, seed 0's first draw folds its skirt front (0.5 cm^2) when graded to a
+            # waist above the mean body's and is redrawn, which is right, but then graded and drawn are two draws.
+            spec = checked.generate(GenerationRequest(prompt=prompt, body={"waist": waist}, seed=1, steps=6, grade=grade))[0]
             waists[waist, grade] = labelled_length(spec, "lower_interface")
+    assert draws == [0, 0, 0, 0], "each pattern is its request's first draw, so graded and drawn are the same draw"
     # The denoiser draws much the same skirt for both bodies; grading scales each draw's waist to its body's.
     graded_ratio = waists[105.0, True] / waists[65.0, True]
     drawn_ratio = waists[105.0, False] / waists[65.0, False]

@@ -14,7 +14,7 @@ import ray  # noqa: E402
 from ray import serve  # noqa: E402
 
 from api_support import png_bytes  # noqa: E402
-from conftest import make_skirt_document, shared_specification_files  # noqa: E402
+from conftest import installed_version, make_skirt_document, shared_specification_files  # noqa: E402
 
 
 def free_port() -> int:
@@ -51,7 +51,7 @@ def base_url():
 def test_the_deployment_serves_on_loopback(base_url):
     assert httpx.get(f"{base_url}/livez").json() == {"status": "ok"}
     ready = httpx.get(f"{base_url}/readyz").json()
-    assert {"name": "pattern-autoencoder", "version": "1.2.0"} in ready["models"]
+    assert {"name": "pattern-autoencoder", "version": installed_version("pattern-autoencoder")} in ready["models"]
     if "pattern-generator" not in ready["unavailable"]:
         response = httpx.post(f"{base_url}/generate", data={"prompt": "a knee-length skirt", "seed": "1", "steps": "4"},
                               files={"sketch": ("s.png", png_bytes(), "image/png")}, timeout=120)

@@ -54,6 +54,9 @@ class TrainConfig:
     init_from_models: str = ""  # a model dir: start from its installed auto-encoder (weights and statistics)
     freeze_encoder: bool = False  # train the decoder only: the codes, and the generator's latent space, stay
     freeze_decoder: bool = False  # train the encoder only: what each code decodes to, and so the generator, stays
+    # > 0: leave out the patterns with a standardized feature beyond this magnitude (`within_range`). Random engine
+    # designs include panels metres wide, whose squared errors would outweigh the rest of a batch.
+    max_standardized_value: float = 0.0
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
@@ -90,6 +93,16 @@ def prepare_split(raw: np.ndarray, ids: list[str], stats: FeatureStatistics) -> 
         pairs[k, : len(p)] = p
     features = standardize(raw.astype(np.float64), stats).astype(np.float32)
     return PreparedSplit(ids, torch.from_numpy(features), torch.from_numpy(pairs))
+
+
+def within_range(split: PreparedSplit, limit: float) -> tuple[PreparedSplit, list[str]]:
+    """The split without its patterns whose standardized features exceed `limit` in magnitude, and the ids left out.
+    Inactive columns and padding standardize to 0 and binary flags to +-1, so only real values can exceed it."""
+    peak = split.features.abs().amax(dim=(1, 2))  # (N,)
+    keep = peak <= limit
+    kept_ids = [i for i, k in zip(split.ids, keep.tolist()) if k]
+    left_out = [i for i, k in zip(split.ids, keep.tolist()) if not k]
+    return PreparedSplit(kept_ids, split.features[keep], split.pairs[keep]), left_out
 
 
 def learning_rate(cfg: TrainConfig, step: int) -> float:
@@ -184,6 +197,17 @@ def train(cfg: TrainConfig) -> dict:
         stats = start_stats if start_stats is not None else compute_statistics(list(raw_train))
     train_split = prepare_split(raw_train, train_ids, stats)
     val_split = prepare_split(raw_val, val_ids, stats)
+    out_of_range: list[str] = []
+    if cfg.max_standardized_value > 0:
+        train_split, left_out = within_range(train_split, cfg.max_standardized_value)
+        val_split, left_out_val = within_range(val_split, cfg.max_standardized_value)
+        out_of_range = left_out + left_out_val
+        train_ids, val_ids = train_split.ids, val_split.ids
+        dropped = set(left_out)
+        train_samples = [s for s in train_samples if s.sample_id not in dropped]
+        print(f"train ae: {len(left_out)} training and {len(left_out_val)} validation patterns left out, a standardized "
+              f"feature beyond {cfg.max_standardized_value:g}")
+    del raw_train, raw_val  # the standardized float32 splits are what training reads
     scales = loss_scales(stats)
 
     if resume:
@@ -248,6 +272,6 @@ def train(cfg: TrainConfig) -> dict:
     save()
     plot_history(history, cfg.plot_path)
     summary = {"steps": step, "train_patterns": len(train_ids), "val_patterns": len(val_ids),
-               "skipped": len(skipped) + len(skipped_val), "minutes": (elapsed_before + time.time() - started) / 60, **val}
+               "skipped": len(skipped) + len(skipped_val), "out_of_range": len(out_of_range), "minutes": (elapsed_before + time.time() - started) / 60, **val}
     print("summary: " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items()))
     return summary
