@@ -20,17 +20,22 @@ def selected_samples(args) -> list:
     return samples[: args.limit] if args.limit else samples
 
 
-def cmd_train(args) -> int:
-    if args.model == "ae":
+def trainer(model: str):
+    """(config class, train function) of `sewingldm train MODEL`: ae, reader, fusion or diffusion."""
+    if model == "ae":
         from model_export.ae.train import TrainConfig, train
-    elif args.model == "reader":
+    elif model == "reader":
         from model_export.reader.train import TrainConfig, train
-    elif args.model == "fusion":
+    elif model == "fusion":
         from model_export.diffusion.pretrain_fusion import FusionPretrainConfig as TrainConfig
         from model_export.diffusion.pretrain_fusion import pretrain_fusion as train
     else:
         from model_export.diffusion.train import TrainConfig, train
+    return TrainConfig, train
 
+
+def cmd_train(args) -> int:
+    TrainConfig, train = trainer(args.model)
     cfg = TrainConfig.from_file(args.config)
     if args.threads:
         cfg.threads = args.threads

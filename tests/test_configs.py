@@ -5,23 +5,19 @@ from pathlib import Path
 
 import pytest
 
+from model_export.commands import trainer
+
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "model_export" / "configs"
 
 
-def trainer_config_class(path: Path):
-    """The config class of the trainer a file is for, by its name (`sewingldm train {ae,reader,fusion,diffusion}`)."""
+def trainer_model(path: Path) -> str:
+    """The `sewingldm train MODEL` a config file is for, by its name."""
     name = path.stem
-    if name.startswith("ae"):
-        from model_export.ae.train import TrainConfig
-    elif name.startswith(("reader", "slot_reader")):
-        from model_export.reader.train import TrainConfig
-    elif name.startswith("fusion_pretrain"):
-        from model_export.diffusion.pretrain_fusion import FusionPretrainConfig as TrainConfig
-    elif name.startswith("diffusion"):
-        from model_export.diffusion.train import TrainConfig
-    else:
-        raise AssertionError(f"{path.name}: no trainer is known for this config's name")
-    return TrainConfig
+    for prefix, model in (("ae", "ae"), ("reader", "reader"), ("slot_reader", "reader"), ("fusion_pretrain", "fusion"),
+                          ("diffusion", "diffusion")):
+        if name.startswith(prefix):
+            return model
+    raise AssertionError(f"{path.name}: no trainer is known for this config's name")
 
 
 CONFIG_FILES = sorted(CONFIG_DIR.glob("*.yaml"))
@@ -33,8 +29,9 @@ def test_configs_are_found():
 
 @pytest.mark.parametrize("path", CONFIG_FILES, ids=lambda p: p.name)
 def test_config_loads(path):
-    cfg = trainer_config_class(path).from_file(path)
+    config_class, _ = trainer(trainer_model(path))
+    cfg = config_class.from_file(path)
     assert cfg.out_dir.startswith("runs/"), f"{path.name}: a run writes under runs/, which git ignores"
-    if path.stem.startswith("ae"):
+    if trainer_model(path) == "ae":
         cfg.model_config()  # the named model and its overrides exist
         assert not (cfg.freeze_encoder and cfg.freeze_decoder)

@@ -98,10 +98,10 @@ def prepare_split(raw: np.ndarray, ids: list[str], stats: FeatureStatistics) -> 
 def within_range(split: PreparedSplit, limit: float) -> tuple[PreparedSplit, list[str]]:
     """The split without its patterns whose standardized features exceed `limit` in magnitude, and the ids left out.
     Inactive columns and padding standardize to 0 and binary flags to +-1, so only real values can exceed it."""
-    peak = split.features.abs().amax(dim=(1, 2))  # (N,)
-    keep = peak <= limit
-    kept_ids = [i for i, k in zip(split.ids, keep.tolist()) if k]
-    left_out = [i for i, k in zip(split.ids, keep.tolist()) if not k]
+    keep = split.features.abs().amax(dim=(1, 2)) <= limit  # (N,)
+    kept_ids, left_out = [], []
+    for sample_id, kept in zip(split.ids, keep.tolist()):
+        (kept_ids if kept else left_out).append(sample_id)
     return PreparedSplit(kept_ids, split.features[keep], split.pairs[keep]), left_out
 
 
@@ -197,11 +197,11 @@ def train(cfg: TrainConfig) -> dict:
         stats = start_stats if start_stats is not None else compute_statistics(list(raw_train))
     train_split = prepare_split(raw_train, train_ids, stats)
     val_split = prepare_split(raw_val, val_ids, stats)
-    out_of_range: list[str] = []
+    out_of_range = 0
     if cfg.max_standardized_value > 0:
         train_split, left_out = within_range(train_split, cfg.max_standardized_value)
         val_split, left_out_val = within_range(val_split, cfg.max_standardized_value)
-        out_of_range = left_out + left_out_val
+        out_of_range = len(left_out) + len(left_out_val)
         train_ids, val_ids = train_split.ids, val_split.ids
         dropped = set(left_out)
         train_samples = [s for s in train_samples if s.sample_id not in dropped]
@@ -272,6 +272,7 @@ def train(cfg: TrainConfig) -> dict:
     save()
     plot_history(history, cfg.plot_path)
     summary = {"steps": step, "train_patterns": len(train_ids), "val_patterns": len(val_ids),
-               "skipped": len(skipped) + len(skipped_val), "out_of_range": len(out_of_range), "minutes": (elapsed_before + time.time() - started) / 60, **val}
+               "skipped": len(skipped) + len(skipped_val), "out_of_range": out_of_range,
+               "minutes": (elapsed_before + time.time() - started) / 60, **val}
     print("summary: " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items()))
     return summary

@@ -2,7 +2,7 @@
 # random mean-body designs (session 27, issue 3). Session 26 found that the encoder's codes of unseen patterns are
 # what the decoder reads worst: the encoder fits its 2,493 training patterns (loss 0.31) and not validation ones
 # (1.35), and a refit of the encoder alone on the same patterns does not generalize better. Here the decoder learns to
-# read the frozen encoder's codes of 3.8 times as many designs, so the encoder's generalization gap is paid for on
+# read the frozen encoder's codes of 3.5 times as many designs, so the encoder's generalization gap is paid for on
 # the decoder's side. The encoder is frozen: the codes, the empty-slot codes and the generator's latent space stay.
 # Build the engine designs first: `sewingldm engine sample --n 7000 --seed 11 --mean-body --out runs/engine_mean`.
 # Its validation split holds out about a tenth of the engine designs by id, as it does the shared samples.
