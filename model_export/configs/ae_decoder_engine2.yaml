@@ -1,0 +1,33 @@
+# A second round of ae_decoder_engine.yaml from the installed 1.3.0 (session 27, issue 3): its validation loss was
+# still falling when its cosine schedule ended (0.957, 0.933, 0.925 at steps 3,750-4,733). Same data and losses, a
+# fresh schedule from 1e-4. Everything below the first comment block is as in round 1.
+# A decoder fine-tune of the installed auto-encoder (1.2.0) on the shared samples and the garment engine's 7,000
+# random mean-body designs (session 27, issue 3). Session 26 found that the encoder's codes of unseen patterns are
+# what the decoder reads worst: the encoder fits its 2,493 training patterns (loss 0.31) and not validation ones
+# (1.35), and a refit of the encoder alone on the same patterns does not generalize better. Here the decoder learns to
+# read the frozen encoder's codes of 3.5 times as many designs, so the encoder's generalization gap is paid for on
+# the decoder's side. The encoder is frozen: the codes, the empty-slot codes and the generator's latent space stay.
+# Build the engine designs first: `sewingldm engine sample --n 7000 --seed 11 --mean-body --out runs/engine_mean`.
+# Its validation split holds out about a tenth of the engine designs by id, as it does the shared samples.
+data_dirs: ["../shared/data/garmentcodedata", "runs/engine_mean"]
+out_dir: runs/ae_decoder_engine2
+model: AE-S
+init_from_models: service/models
+freeze_encoder: true
+validation_fraction: 0.1
+# Some random engine designs have panels metres wide (edge vectors up to 7 m, standardized values up to 180). At the
+# installed decoder their loss was up to 2,300 against a median of 0.85, so a few of them would steer every batch.
+# The shared samples' largest standardized value is 16.2: designs beyond 16.5 are left out (about 2% of the engine's).
+max_standardized_value: 16.5
+batch_size: 64
+learning_rate: 0.0001
+min_learning_rate: 0.000005
+weight_decay: 0.01
+warmup_steps: 100
+max_steps: 2000
+max_minutes: 26
+eval_interval: 250
+loss_weights: [5.0, 1.0, 3.0, 1.0, 5.0, 10.0]
+threads: 2
+seed: 4
+plot_path: docs/ae_decoder_engine2_training.png
