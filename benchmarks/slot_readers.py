@@ -20,9 +20,8 @@ import torch
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from model_export.reader.data import load_reader_set  # noqa: E402
 from model_export.reader.export import input_views, load_reader  # noqa: E402
-from model_export.reader.train import model_logits, slot_metrics  # noqa: E402
+from model_export.reader.train import every_variant, front_only, model_logits, reader_arrays, slot_metrics  # noqa: E402
 
 SHOWN = ("set_exact", "count_right", "sure_empty_share", "sure_empty_precision", "sure_empty_all_right")
 
@@ -30,13 +29,8 @@ SHOWN = ("set_exact", "count_right", "sure_empty_share", "sure_empty_precision",
 def validation_drawings(path: str) -> tuple[np.ndarray, np.ndarray]:
     """(drawings (M K, 2, 128, 128) uint8: front and back of every variant of the set's validation designs,
     filled slots (M K, 39) bool)."""
-    data = load_reader_set(path)
-    if "back_sketches" not in data:
-        raise SystemExit(f"{path}: a reader set without backs (`sewingldm dataset reader --back`)")
-    rows = np.nonzero(data["validation"])[0]
-    drawings = np.stack([data["sketches"][rows], data["back_sketches"][rows]], axis=2)  # (M, K, 2, 128, 128)
-    variants = drawings.shape[1]
-    return drawings.reshape(-1, *drawings.shape[2:]), np.repeat(data["slots"][rows], variants, axis=0)
+    sketches, _, slots, validation = reader_arrays((path,), views=2, with_slots=True)  # as the training reads them
+    return every_variant(np.nonzero(validation)[0], sketches, slots)
 
 
 def figures(logits: np.ndarray, slots: np.ndarray, front_logits: np.ndarray) -> str:
@@ -59,9 +53,7 @@ def main() -> None:
             raise SystemExit(f"{ckpt}: a one-view reader; this compares two-view slot readers")
         read = {}
         for path, (drawings, slots) in sets.items():
-            front = drawings.copy()
-            front[:, 1] = 0  # the back left blank, as a request without one
-            read[path] = (model_logits(model, drawings), slots, model_logits(model, front))
+            read[path] = (model_logits(model, drawings), slots, model_logits(model, front_only(drawings)))
             print(f"{ckpt} on {path} ({len(slots)} drawings): {figures(*read[path])}")
         joined = [np.concatenate(parts) for parts in zip(*read.values())]
         print(f"{ckpt} on all {len(joined[1])} drawings: {figures(*joined)}")

@@ -166,19 +166,33 @@ def evaluate_reader(model: SketchReader, sketches: np.ndarray, labels: np.ndarra
     return metrics
 
 
-def _data(cfg: TrainConfig, views: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(sketches (N, K, V, 128, 128): each drawing's front, and back where V = 2; attribute labels (N, heads),
-    filled slots (N, 39), validation (N,))."""
-    parts = [load_reader_set(d) for d in cfg.data_dirs]
+def reader_arrays(data_dirs: tuple[str, ...], views: int, with_slots: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Reader sets joined: (sketches (N, K, V, 128, 128): each drawing's front, and back where V = 2; attribute labels
+    (N, heads), filled slots (N, 39; all False unless `with_slots`), validation (N,))."""
+    parts = [load_reader_set(d) for d in data_dirs]
     if views == 2 and any("back_sketches" not in p for p in parts):
         raise ValueError("a two-view reader needs reader sets built with their backs (`sewingldm dataset reader --back`)")
     variants = min(p["sketches"].shape[1] for p in parts)
     keys = ("sketches", "back_sketches")[:views]
     sketches = np.concatenate([np.stack([p[key][:, :variants] for key in keys], axis=2) for p in parts])  # (N, K, V, 128, 128)
-    if cfg.labels == "slots" and any("slots" not in p for p in parts):
+    if with_slots and any("slots" not in p for p in parts):
         raise ValueError("labels: slots needs reader sets built with their slots (`sewingldm dataset reader` again)")
-    slots = np.concatenate([p["slots"] for p in parts]) if cfg.labels == "slots" else np.zeros((len(sketches), NUM_SLOTS), bool)
+    slots = np.concatenate([p["slots"] for p in parts]) if with_slots else np.zeros((len(sketches), NUM_SLOTS), bool)
     return sketches, np.concatenate([p["labels"] for p in parts]), slots, np.concatenate([p["validation"] for p in parts])
+
+
+def every_variant(rows: np.ndarray, sketches: np.ndarray, *per_sample: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The drawings of samples `rows` one variant a row, (M K, V, 128, 128) from (N, K, V, 128, 128), and each
+    per-sample array (N, ...) repeated to match, (M K, ...)."""
+    variants = sketches.shape[1]
+    return (sketches[rows].reshape(-1, *sketches.shape[2:]), *(np.repeat(a[rows], variants, axis=0) for a in per_sample))
+
+
+def front_only(drawings: np.ndarray) -> np.ndarray:
+    """Two-view drawings (N, 2, 128, 128) with the back left blank, as a request that sends a front drawing alone."""
+    blank = drawings.copy()
+    blank[:, 1] = 0
+    return blank
 
 
 def train(cfg: TrainConfig) -> dict:
@@ -192,7 +206,7 @@ def train(cfg: TrainConfig) -> dict:
     model_cfg = ReaderConfig(**{"outputs": NUM_SLOTS if reads_slots else NUM_LOGITS, **(cfg.model_overrides or {})})
     if model_cfg.views not in (1, 2) or (model_cfg.views == 2 and not reads_slots):
         raise ValueError(f"views: 1, or 2 for a slot reader, not {model_cfg.views}")
-    sketches, labels, slots, validation = _data(cfg, model_cfg.views)
+    sketches, labels, slots, validation = reader_arrays(cfg.data_dirs, model_cfg.views, reads_slots)
     train_idx, val_idx = np.nonzero(~validation)[0], np.nonzero(validation)[0]
     weights = group_weights(labels[train_idx], cfg.balance_bottom_types)
     model = SketchReader(model_cfg)
@@ -208,9 +222,7 @@ def train(cfg: TrainConfig) -> dict:
         model.load_state_dict(torch.load(cfg.init_from, map_location="cpu", weights_only=False)["model"])
     rng = np.random.default_rng(cfg.seed + step)
     generator = torch.Generator().manual_seed(cfg.seed + step)
-    val_sketches = sketches[val_idx].reshape(-1, *sketches.shape[2:])  # (M K, V, 128, 128): every variant of the validation samples
-    val_labels = np.repeat(labels[val_idx], sketches.shape[1], axis=0)
-    val_slots = np.repeat(slots[val_idx], sketches.shape[1], axis=0)
+    val_sketches, val_labels, val_slots = every_variant(val_idx, sketches, labels, slots)  # every variant of the validation samples
     mirrored = torch.from_numpy(MIRRORED_SLOTS)
 
     def save() -> None:
@@ -252,9 +264,7 @@ def train(cfg: TrainConfig) -> dict:
                 metrics["set_exact_by_drawing"] = [round(float(v), 4) for v in right.mean(0)]
                 shown = {"val_set": f"{metrics['set_exact']:.3f}"}
                 if model_cfg.views == 2:  # the same drawings without their backs
-                    front_only = val_sketches.copy()
-                    front_only[:, 1] = 0
-                    metrics["front_only_set_exact"] = slot_metrics(model_logits(model, front_only), val_slots)["set_exact"]
+                    metrics["front_only_set_exact"] = slot_metrics(model_logits(model, front_only(val_sketches)), val_slots)["set_exact"]
             else:
                 metrics = evaluate_reader(model, val_sketches, val_labels)
                 shown = {"val4": f"{metrics['coarse_all_four']:.3f}"}
