@@ -505,3 +505,27 @@ def test_a_sketch_alone_is_drawn_to_the_lengths_its_reader_reads_and_nothing_els
     worded = GenerationRequest(prompt="a knee-length circle skirt dress with a V neckline", sketch_front=sketch)
     assert checked.drawn_as_asked(worded, read) is read  # a prompt's words are drawn whole
     assert bare.drawn_as_asked(worded, read) is None and checked.drawn_as_asked(worded, None) is None
+
+
+def test_a_panel_set_no_garment_has_counts_as_a_miss(skirt_document):
+    from service.inference.pipeline import _unmakeable
+
+    assert _unmakeable(parse_specification(skirt_document)) == 0  # a skirt's front and back
+    del skirt_document["pattern"]["panels"]["skirt_back"]
+    skirt_document["pattern"]["stitches"], skirt_document["pattern"]["panel_order"] = [], ["skirt_front"]
+    assert _unmakeable(parse_specification(skirt_document)) == 1  # a skirt's front alone
+
+
+def test_a_draw_whose_panel_set_no_garment_has_is_redrawn(generators, monkeypatch):
+    from service.inference.pipeline import MAX_GENERATION_ATTEMPTS
+    from service.pattern import panel_slots
+
+    checked, bare = generators
+    monkeypatch.setattr(panel_slots, "makeable_slots", lambda occupied: False)  # every draw reads as one
+    request = GenerationRequest(prompt="a knee-length pencil skirt", seed=0, steps=4)
+    attempts = counted_draws(checked, monkeypatch)
+    assert checked.generate(request)
+    assert attempts == list(range(MAX_GENERATION_ATTEMPTS))  # all were drawn, and the best is still returned
+    attempts_bare = counted_draws(bare, monkeypatch)
+    bare.generate(request)
+    assert attempts_bare == [0]  # the bare model checks no request: the denoiser's valid first draw is kept

@@ -248,11 +248,11 @@ class PatternGenerator:
                  check_attributes: bool = True, grade_bodies: bool = True, prompt_slots: bool = True,
                  draw_as_asked: bool = True):
         """read_sketches: a sketch without a prompt is read by the sketch reader (when installed) into a prompt;
-        check_attributes: a draw that contradicts the asked-for garment is redrawn; grade_bodies: draws of a
-        denoiser that draws for the mean body are graded to the request's body (BODY_GRADING); prompt_slots: the
-        panel slots the prompt's words fix are held (`sure_slots`); draw_as_asked: the necklines and lengths the prompt
-        names, or without one the lengths the sketch reader reads, are drawn so (`drawn_as_asked`). All off: the bare
-        model."""
+        check_attributes: a draw that contradicts the asked-for garment, or whose panels no garment has together
+        (`makeable_slots`), is redrawn; grade_bodies: draws of a denoiser that draws for the mean body are graded to
+        the request's body (BODY_GRADING); prompt_slots: the panel slots the prompt's words fix are held
+        (`sure_slots`); draw_as_asked: the necklines and lengths the prompt names, or without one the lengths the
+        sketch reader reads, are drawn so (`drawn_as_asked`). All off: the bare model."""
         from ..conditions.body import complete_measurements
         from ..conditions.sketch import SKETCH_SIZE
         from .autoencoder import PatternAutoEncoderRuntime
@@ -380,9 +380,11 @@ class PatternGenerator:
                 if as_asked is not None:
                     spec, _ = shape_necklines(spec, as_asked)
                     spec, _ = fit_lengths(spec, as_asked, lengths)
-                # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole.
+                # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole,
+                # and so does one whose panel set no garment has (`makeable_slots`: a gap after the gores).
                 contradicted, parts = _asked_misses(requested, spec, lengths, named_parts=named)
                 misses = contradicted + parts + int(came_apart) + _slots_left_empty(filled, spec)
+                misses += _unmakeable(spec) if self.check_attributes else 0
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, parts, spec)
         if any(b is None for b in best):
@@ -490,6 +492,15 @@ def _slots_left_empty(filled: np.ndarray | None, spec) -> int:
     from ..pattern.panel_slots import occupied_slots
 
     return 0 if filled is None else int((filled & ~occupied_slots(spec.pattern.panels)).sum())
+
+
+def _unmakeable(spec) -> int:
+    """1 where the pattern's panels fill a set of slots GarmentCode's design space never makes, else 0. Of the 40
+    wrong panel counts on validation [30:268] (t+s+b, session 28's models), 16 were such sets (docs/results.md,
+    session 29)."""
+    from ..pattern.panel_slots import makeable_slots, occupied_slots
+
+    return int(not makeable_slots(occupied_slots(spec.pattern.panels)))
 
 
 def _asked_misses(requested, spec, lengths, named_parts: bool = False) -> tuple[int, int]:

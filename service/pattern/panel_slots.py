@@ -101,6 +101,39 @@ def occupied_slots(names) -> np.ndarray:
     return occupied
 
 
+# Panels GarmentCode cuts as one piece of a garment: both or neither (front and back of a sleeve, a cuff, a hood, a
+# waistband), all four or none (the torso's halves, the collar's quarters).
+_TOGETHER: tuple[tuple[int, ...], ...] = (
+    (0, 1), (6, 7), (12, 13), (14, 15), (16, 17), (18, 19), (20, 21), (22, 23), (2, 3, 4, 5), (8, 9, 10, 11),
+)
+_RIGHT_SLEEVE, _LEFT_SLEEVE, _TORSO = 0, 6, 2
+# The bottom's panels fill its slots from the first without a gap: a skirt's front and back, then its tiers' or
+# godets' pairs, or the panels of a many-panel skirt. Never one or three of them (a front alone; a front, back and
+# one half of a pair). Pants are the one bottom with a gap: both legs, then band cuffs without flared ones.
+_BOTTOM_COUNTS = frozenset(range(NUM_BOTTOM_SLOTS + 1)) - {1, 3}
+_PANTS_BAND_CUFFS = frozenset((0, 1, 2, 3, 8, 9, 10, 11))
+
+
+def makeable_slots(occupied: np.ndarray) -> bool:
+    """Whether a set of filled slots (39,) bool is one GarmentCode's design space makes: every shared sample's is
+    (tests/test_panel_slots.py), and so were all 18,761 designs the slot reader was trained on. A denoiser draws the slots one
+    by one and can leave a gap (twelve gores and a fourteenth, the front of a cuff without its back): such a pattern
+    has a panel no garment of its kind has, so it is not the garment drawn (docs/results.md, session 29)."""
+    occupied = np.asarray(occupied, dtype=bool)
+    if any(occupied[list(group)].any() != occupied[list(group)].all() for group in _TOGETHER):
+        return False
+    hangs_on_torso = occupied[[_RIGHT_SLEEVE, _LEFT_SLEEVE, 8, 20]].any()  # sleeves, a collar, a hood
+    if hangs_on_torso and not occupied[_TORSO]:
+        return False
+    if (occupied[12:16].any() and not occupied[_RIGHT_SLEEVE]) or (occupied[16:20].any() and not occupied[_LEFT_SLEEVE]):
+        return False  # a cuff is sewn to the end of its own side's sleeve
+    bottom = occupied[FIRST_BOTTOM_SLOT:]
+    count = int(bottom.sum())
+    if bool(bottom[:count].all()) and count in _BOTTOM_COUNTS:
+        return True
+    return set(np.nonzero(bottom)[0].tolist()) == _PANTS_BAND_CUFFS
+
+
 def _mirrored_slot(slot: int) -> int:
     """The slot of a panel's mirror image: left and right swap in the upper slots. A bottom slot keeps its index,
     since its mirror depends on the family (a pants leg's is the other leg, a skirt front's is itself), and the
