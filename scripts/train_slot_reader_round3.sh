@@ -2,7 +2,8 @@
 # Slot reader 2.2.0 on 6,000 more designs (resumable: rerun to continue), logging to runs/*.log, exported into the
 # candidate folder runs/models_slots5 (service/models is not touched). Two sets of 3,000 random mean-body designs
 # (seeds 31 and 32) are sampled and drawn side by side on the two cores, as scripts/train_slot_reader_more.sh drew its
-# halves, and 2.2.0 is fine-tuned on everything (model_export/configs/slot_reader_round3.yaml).
+# halves, and 2.2.0 is fine-tuned on everything (model_export/configs/slot_reader_round3.yaml). Its 2.3.0 was measured
+# in session 29 and not installed (docs/results.md).
 set -e
 cd "$(dirname "$0")/.."  # the repository root
 [ -f runs/slot_reader4/ckpt.pt ] || { echo "needs runs/slot_reader4/ckpt.pt: bash scripts/train_slot_reader_more.sh" >&2; exit 1; }
