@@ -78,7 +78,7 @@ RIGHT_SLEEVE = ("right_sleeve_f", "right_sleeve_b")
     ((0,), False),  # a skirt's front alone
     ((0, 1, 2), False),  # half of a tier pair
     (tuple(range(12)) + (13,), False),  # a gap after twelve gores
-    ((0, 1, 2, 3, 4, 5, 6, 7, 9), False),
+    ((0, 1, 2, 3, 4, 5, 6, 7, 9), False),  # a gap after four pairs
     (TORSO, True),
     (TORSO + RIGHT_SLEEVE + ("sl_right_cuff_f", "sl_right_cuff_b"), True),
     (TORSO[:2], False),  # half a torso

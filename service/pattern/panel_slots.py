@@ -116,9 +116,10 @@ _PANTS_BAND_CUFFS = frozenset((0, 1, 2, 3, 8, 9, 10, 11))
 
 def makeable_slots(occupied: np.ndarray) -> bool:
     """Whether a set of filled slots (39,) bool is one GarmentCode's design space makes: every shared sample's is
-    (tests/test_panel_slots.py), and so were all 18,761 designs the slot reader was trained on. A denoiser draws the slots one
-    by one and can leave a gap (twelve gores and a fourteenth, the front of a cuff without its back): such a pattern
-    has a panel no garment of its kind has, so it is not the garment drawn (docs/results.md, session 29)."""
+    (tests/test_panel_slots.py), and so are all 24,761 designs of the slot reader's sets and their mirror images. A
+    denoiser draws the slots one by one and can leave a gap (twelve gores and a fourteenth, the front of a cuff
+    without its back): such a pattern has a panel no garment of its kind has, so it is not the garment drawn
+    (docs/results.md, session 29)."""
     occupied = np.asarray(occupied, dtype=bool)
     if any(occupied[list(group)].any() != occupied[list(group)].all() for group in _TOGETHER):
         return False
