@@ -27,10 +27,4 @@ for half in c d; do
   fi
 done
 for pid in "${pids[@]}"; do wait "$pid"; done  # each by its id, so that set -e stops the script when either build fails
-.venv/bin/sewingldm train reader --config model_export/configs/slot_reader_more.yaml >> runs/slot_reader4.log 2>&1 || {
-  rc=$?  # 3: stopped at max_minutes before max_steps, checkpoint saved; the export waits for the whole schedule
-  [ "$rc" -eq 3 ] && echo "the reader stopped at max_minutes (runs/slot_reader4.log): raise it and rerun this script to continue" >&2
-  exit "$rc"
-}
-bash scripts/candidate_models.sh runs/models_slots4
-.venv/bin/sewingldm export slot-reader --ckpt runs/slot_reader4/ckpt.pt --model-dir runs/models_slots4 --version 2.2.0
+bash scripts/slot_reader_round.sh model_export/configs/slot_reader_more.yaml slot_reader4 runs/models_slots4 2.2.0

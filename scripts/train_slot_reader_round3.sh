@@ -20,10 +20,4 @@ for pair in 31:e 32:f; do
 done
 side_by_side "${samples[@]}"
 side_by_side "${drawings[@]}"
-.venv/bin/sewingldm train reader --config model_export/configs/slot_reader_round3.yaml >> runs/slot_reader5.log 2>&1 || {
-  rc=$?  # 3: stopped at max_minutes before max_steps, checkpoint saved; the export waits for the whole schedule
-  [ "$rc" -eq 3 ] && echo "the reader stopped at max_minutes (runs/slot_reader5.log): raise it and rerun this script to continue" >&2
-  exit "$rc"
-}
-bash scripts/candidate_models.sh runs/models_slots5
-.venv/bin/sewingldm export slot-reader --ckpt runs/slot_reader5/ckpt.pt --model-dir runs/models_slots5 --version 2.3.0
+bash scripts/slot_reader_round.sh model_export/configs/slot_reader_round3.yaml slot_reader5 runs/models_slots5 2.3.0
