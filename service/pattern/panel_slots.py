@@ -103,10 +103,19 @@ def occupied_slots(names) -> np.ndarray:
 
 # Panels GarmentCode cuts as one piece of a garment: both or neither (front and back of a sleeve, a cuff, a hood, a
 # waistband), all four or none (the torso's halves, the collar's quarters).
-_TOGETHER: tuple[tuple[int, ...], ...] = (
-    (0, 1), (6, 7), (12, 13), (14, 15), (16, 17), (18, 19), (20, 21), (22, 23), (2, 3, 4, 5), (8, 9, 10, 11),
-)
-_RIGHT_SLEEVE, _LEFT_SLEEVE, _TORSO = 0, 6, 2
+_TOGETHER: tuple[tuple[int, ...], ...] = tuple(tuple(SLOT_OF_NAME[name] for name in group) for group in (
+    ("right_sleeve_f", "right_sleeve_b"), ("left_sleeve_f", "left_sleeve_b"),
+    ("sl_right_cuff_f", "sl_right_cuff_b"), ("sl_right_cuff_skirt_f", "sl_right_cuff_skirt_b"),
+    ("sl_left_cuff_skirt_f", "sl_left_cuff_skirt_b"), ("sl_left_cuff_f", "sl_left_cuff_b"),
+    ("left_hood", "right_hood"), ("wb_back", "wb_front"),
+    ("right_ftorso", "right_btorso", "left_ftorso", "left_btorso"),
+    ("left_collar_back", "left_collar_front", "right_collar_front", "right_collar_back"),
+))
+_TORSO = SLOT_OF_NAME["right_ftorso"]
+_ON_TORSO = [SLOT_OF_NAME[name] for name in ("right_sleeve_f", "left_sleeve_f", "left_collar_front", "left_hood")]
+# side -> (its sleeve's slot, its cuffs' slots): a cuff is sewn to the end of its own side's sleeve
+_CUFFS_OF_SLEEVE = tuple((SLOT_OF_NAME[f"{side}_sleeve_f"], [SLOT_OF_NAME[n] for n in UPPER_SLOTS if n.startswith(f"sl_{side}_cuff")])
+                         for side in ("right", "left"))
 # The bottom's panels fill its slots from the first without a gap: a skirt's front and back, then its tiers' or
 # godets' pairs, or the panels of a many-panel skirt. Never one or three of them (a front alone; a front, back and
 # one half of a pair). Pants are the one bottom with a gap: both legs, then band cuffs without flared ones.
@@ -123,11 +132,10 @@ def makeable_slots(occupied: np.ndarray) -> bool:
     occupied = np.asarray(occupied, dtype=bool)
     if any(occupied[list(group)].any() != occupied[list(group)].all() for group in _TOGETHER):
         return False
-    hangs_on_torso = occupied[[_RIGHT_SLEEVE, _LEFT_SLEEVE, 8, 20]].any()  # sleeves, a collar, a hood
-    if hangs_on_torso and not occupied[_TORSO]:
+    if occupied[_ON_TORSO].any() and not occupied[_TORSO]:  # sleeves, a collar, a hood
         return False
-    if (occupied[12:16].any() and not occupied[_RIGHT_SLEEVE]) or (occupied[16:20].any() and not occupied[_LEFT_SLEEVE]):
-        return False  # a cuff is sewn to the end of its own side's sleeve
+    if any(occupied[cuffs].any() and not occupied[sleeve] for sleeve, cuffs in _CUFFS_OF_SLEEVE):
+        return False
     bottom = occupied[FIRST_BOTTOM_SLOT:]
     count = int(bottom.sum())
     if bool(bottom[:count].all()) and count in _BOTTOM_COUNTS:
