@@ -370,6 +370,48 @@ def test_an_encoder_refit_keeps_the_decoder_files_its_latent_space_and_empty_slo
         export_autoencoder(tmp_path / "refit" / "run" / "ckpt.pt", other)
 
 
+def test_a_grown_decoder_decodes_as_before_then_trains_exports_and_loads_with_its_depth(tmp_path):
+    from model_export.ae.export import export_autoencoder, installed_autoencoder
+    from model_export.ae.model import grow_decoder
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+
+    models, _ = _export_tiny_trained(tmp_path)
+    start, _ = installed_autoencoder(models)
+    codes = fsq(torch.randn(2, start.cfg.latent_tokens, start.cfg.latent_dim), start.cfg.levels)
+    with torch.no_grad():
+        before = start.decoder(codes)
+        grow_decoder(start, start.cfg.depth + 2)
+        torch.testing.assert_close(start.decoder(codes), before, atol=0, rtol=0)  # identity blocks: the same decoding
+    assert len(start.decoder.blocks) == start.cfg.decoder_blocks == start.cfg.depth + 2
+    assert len(start.encoder.blocks) == start.cfg.depth
+    with pytest.raises(ValueError, match="cannot grow"):
+        grow_decoder(start, 1)
+
+    (tmp_path / "deep").mkdir()
+    config = _tiny_config(tmp_path / "deep", tmp_path / "data", 3, init_from_models=str(models), freeze_encoder=True,
+                          grow_decoder_to=AE_Tiny().depth + 2)
+    train(config)
+    ckpt = tmp_path / "deep" / "run" / "ckpt.pt"
+    tuned = torch.load(ckpt, weights_only=False)
+    assert tuned["model_config"]["decoder_depth"] == AE_Tiny().depth + 2
+    entry = export_autoencoder(ckpt, models, version="0.3.0")
+    assert entry["model_config"]["decoder_depth"] == AE_Tiny().depth + 2
+    reloaded, _ = installed_autoencoder(models)  # the manifest's config builds the grown decoder its weights fit
+    assert len(reloaded.decoder.blocks) == AE_Tiny().depth + 2
+    runtime = PatternAutoEncoderRuntime(models)
+    latent = np.asarray(codes[0].detach(), dtype=np.float64)
+    with torch.no_grad():
+        expected = reloaded.decoder(codes[:1]).numpy()[0]
+    got = runtime.decoder.run(None, {"latent": latent[None].astype(np.float32)})[0][0]
+    assert np.abs(got - expected).max() < 0.05 * max(1.0, np.abs(expected).max())  # the int8 file, as served
+
+
+def test_growing_a_decoder_needs_an_installed_one(tmp_path):
+    _write_samples(tmp_path / "data", 4)
+    with pytest.raises(ValueError, match="init_from_models"):
+        train(_tiny_config(tmp_path, tmp_path / "data", 1, grow_decoder_to=3))
+
+
 def test_training_refuses_to_freeze_both_halves(tmp_path):
     _write_samples(tmp_path / "data", 4)
     config = _tiny_config(tmp_path, tmp_path / "data", 1, freeze_encoder=True, freeze_decoder=True)

@@ -25,7 +25,10 @@ class AutoEncoderConfig:
     """Sizes of the auto-encoder; `latent_tokens x latent_dim` is the latent shape."""
 
     width: int = 256
-    depth: int = 3  # transformer blocks in the encoder, and again in the decoder
+    depth: int = 3  # transformer blocks in the encoder, and in the decoder unless `decoder_depth` says otherwise
+    # > 0: the decoder's own block count. Session 30 found the depth-3 decoder short of its own training patterns
+    # (Panel L2 0.67 cm there even with 50 search steps), so a decoder may be grown past the encoder it reads.
+    decoder_depth: int = 0
     heads: int = 4
     edge_hidden: int = 512
     groups: int = 8  # latent vectors per slot
@@ -35,6 +38,10 @@ class AutoEncoderConfig:
     @property
     def latent_tokens(self) -> int:
         return NUM_SLOTS * self.groups
+
+    @property
+    def decoder_blocks(self) -> int:
+        return self.decoder_depth or self.depth
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -119,7 +126,7 @@ class Decoder(nn.Module):
         self.cfg = cfg
         self.from_latent = nn.Linear(cfg.groups * cfg.latent_dim, cfg.width)
         self.slot_embed = nn.Parameter(torch.zeros(1, NUM_SLOTS, cfg.width))
-        self.blocks = nn.ModuleList([Block(cfg.width, cfg.heads) for _ in range(cfg.depth)])
+        self.blocks = nn.ModuleList([Block(cfg.width, cfg.heads) for _ in range(cfg.decoder_blocks)])
         self.norm = nn.LayerNorm(cfg.width)
         self.to_edges = nn.Sequential(
             nn.Linear(cfg.width, cfg.edge_hidden), nn.GELU(), nn.Linear(cfg.edge_hidden, MAX_EDGES * NUM_FEATURES)
@@ -132,6 +139,26 @@ class Decoder(nn.Module):
             x = block(x)  # (B, 39, D)
         out = self.to_edges(self.norm(x))  # (B, 39, 1073)
         return out.reshape(-1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)  # (B, 1443, 29)
+
+
+def identity_block(width: int, heads: int) -> Block:
+    """A block whose residual branches start at zero (their output projections zeroed): the identity until trained."""
+    block = Block(width, heads)
+    for last in (block.attn.out_proj, block.mlp[-1]):
+        nn.init.zeros_(last.weight)
+        nn.init.zeros_(last.bias)
+    return block
+
+
+def grow_decoder(model: "PatternAutoEncoder", depth: int) -> None:
+    """Append identity blocks to the decoder until it has `depth`: the grown decoder decodes every code exactly as
+    before, and training starts from there. The encoder, and so every code, is untouched."""
+    cfg = model.cfg
+    if depth < cfg.decoder_blocks:
+        raise ValueError(f"a decoder of {cfg.decoder_blocks} blocks cannot grow to {depth}")
+    for _ in range(depth - cfg.decoder_blocks):
+        model.decoder.blocks.append(identity_block(cfg.width, cfg.heads))
+    cfg.decoder_depth = depth
 
 
 class PatternAutoEncoder(nn.Module):

@@ -25,7 +25,7 @@ import torch
 from tqdm import tqdm
 
 from model_export.ae.losses import autoencoder_losses
-from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder
+from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, grow_decoder
 from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, split_samples
 from service.pattern import representation as rep
 from service.pattern.standardization import FeatureStatistics, compute_statistics, standardize
@@ -54,6 +54,9 @@ class TrainConfig:
     init_from_models: str = ""  # a model dir: start from its installed auto-encoder (weights and statistics)
     freeze_encoder: bool = False  # train the decoder only: the codes, and the generator's latent space, stay
     freeze_decoder: bool = False  # train the encoder only: what each code decodes to, and so the generator, stays
+    # > 0 with `init_from_models`: grow the installed decoder to this many blocks (`grow_decoder`, identity blocks
+    # appended) before training it.
+    grow_decoder_to: int = 0
     # > 0: leave out the patterns with a standardized feature beyond this magnitude (`within_range`). Random engine
     # designs include panels metres wide, whose squared errors would outweigh the rest of a batch.
     max_standardized_value: float = 0.0
@@ -215,6 +218,10 @@ def train(cfg: TrainConfig) -> dict:
     else:
         model_cfg = start_model.cfg if start_model is not None else cfg.model_config()
     model = start_model if start_model is not None else PatternAutoEncoder(model_cfg)
+    if cfg.grow_decoder_to and not resume:
+        if start_model is None:
+            raise ValueError("grow_decoder_to grows an installed decoder: name it with init_from_models")
+        grow_decoder(model, cfg.grow_decoder_to)
     if cfg.freeze_encoder and cfg.freeze_decoder:
         raise ValueError("freeze_encoder and freeze_decoder together leave nothing to train")
     if cfg.freeze_encoder:
