@@ -122,6 +122,23 @@ def cmd_reconstruct(args) -> int:
     return 0 if written == len(files) else 1
 
 
+def cmd_install(args) -> int:
+    from .inference.install import InstallError, install_models
+    from .inference.models import MODEL_DIR
+
+    model_dir = Path(args.model_dir) if args.model_dir else MODEL_DIR
+    try:
+        report = install_models(args.names, args.source, model_dir)
+    except InstallError as error:
+        print(f"install: {error}; nothing was installed", file=sys.stderr)
+        return 2
+    for name, (before, now) in report.versions.items():
+        print(f"installed {name} {now} from {args.source} into {model_dir}" + (f" (was {before})" if before else " (new)"))
+    print(f"install: {len(report.copied)} files copied, {len(report.unchanged)} unchanged, {len(report.removed)} removed"
+          + "".join(f"\n  copied {p}" for p in report.copied) + "".join(f"\n  removed {p}" for p in report.removed))
+    return 0
+
+
 def cmd_serve(args) -> int:
     from .api.server import main as serve  # FastAPI and uvicorn load only for this command
 
@@ -157,6 +174,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="steps of the code search that improves the encoder's codes of each pattern against the decoder "
                         "(0: the encoder's codes, about 4 ms; each step about 15 ms on 2 cores)")
     p.set_defaults(run=cmd_reconstruct)
+
+    p = commands.add_parser("install", help="install models from a candidate folder into the served one: their files "
+                            "and manifest entries, checked first (sha256, a shared latent space)")
+    p.add_argument("names", nargs="+", metavar="NAME", help="manifest names, e.g. pattern-autoencoder pattern-diffusion")
+    p.add_argument("--from", dest="source", required=True, metavar="DIR", help="the folder with the candidates' manifest.json")
+    p.add_argument("--model-dir", default=None, help="the folder to install into (default: the installed models)")
+    p.set_defaults(run=cmd_install)
 
     p = commands.add_parser("serve", help="serve the HTTP API (HOST, PORT, WORKERS, MAX_CONCURRENCY, ORT_THREADS from the environment)")
     p.set_defaults(run=cmd_serve)
