@@ -508,12 +508,19 @@ def test_a_sketch_alone_is_drawn_to_the_lengths_its_reader_reads_and_nothing_els
 
 
 def test_a_panel_set_no_garment_has_counts_as_a_miss(skirt_document):
-    from service.inference.pipeline import _unmakeable
+    from service.inference.pipeline import _slot_misses
 
-    assert _unmakeable(parse_specification(skirt_document)) == 0  # a skirt's front and back
+    from service.pattern.panel_slots import occupied_slots
+
+    whole = parse_specification(skirt_document)
+    assert _slot_misses(None, whole, makeable=True) == 0  # a skirt's front and back
+    both = occupied_slots(whole.pattern.panels)
     del skirt_document["pattern"]["panels"]["skirt_back"]
     skirt_document["pattern"]["stitches"], skirt_document["pattern"]["panel_order"] = [], ["skirt_front"]
-    assert _unmakeable(parse_specification(skirt_document)) == 1  # a skirt's front alone
+    front = parse_specification(skirt_document)
+    assert _slot_misses(None, front, makeable=True) == 1  # a skirt's front alone
+    assert _slot_misses(None, front, makeable=False) == 0  # the bare model does not check it
+    assert _slot_misses(both, front, makeable=True) == 2  # and the back, which the sketch surely fills, left empty
 
 
 def test_a_draw_whose_panel_set_no_garment_has_is_redrawn(generators, monkeypatch):

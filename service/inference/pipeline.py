@@ -383,8 +383,7 @@ class PatternGenerator:
                 # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole,
                 # and so does one whose panel set no garment has (`makeable_slots`: a gap after the gores).
                 contradicted, parts = _asked_misses(requested, spec, lengths, named_parts=named)
-                misses = contradicted + parts + int(came_apart) + _slots_left_empty(filled, spec)
-                misses += _unmakeable(spec) if self.check_attributes else 0
+                misses = contradicted + parts + int(came_apart) + _slot_misses(filled, spec, self.check_attributes)
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, parts, spec)
         if any(b is None for b in best):
@@ -487,20 +486,16 @@ class PatternGenerator:
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
 
 
-def _slots_left_empty(filled: np.ndarray | None, spec) -> int:
-    """How many of the slots a sketch surely fills (`SlotReaderRuntime.sure_slots`) the pattern leaves empty."""
-    from ..pattern.panel_slots import occupied_slots
-
-    return 0 if filled is None else int((filled & ~occupied_slots(spec.pattern.panels)).sum())
-
-
-def _unmakeable(spec) -> int:
-    """1 where the pattern's panels fill a set of slots GarmentCode's design space never makes, else 0. Of the 40
-    wrong panel counts on validation [30:268] (t+s+b, session 28's models), 16 were such sets (docs/results.md,
-    session 29)."""
+def _slot_misses(filled: np.ndarray | None, spec, makeable: bool) -> int:
+    """How many of the slots a sketch surely fills (`SlotReaderRuntime.sure_slots`) the pattern leaves empty, plus,
+    with `makeable`, 1 where its panels fill a set of slots GarmentCode's design space never makes
+    (`makeable_slots`). Of the 40 wrong panel counts on validation [30:268] (t+s+b, session 28's models), 16 were such
+    sets (docs/results.md, session 29)."""
     from ..pattern.panel_slots import makeable_slots, occupied_slots
 
-    return int(not makeable_slots(occupied_slots(spec.pattern.panels)))
+    occupied = occupied_slots(spec.pattern.panels)  # (39,) bool
+    left_empty = 0 if filled is None else int((filled & ~occupied).sum())
+    return left_empty + int(makeable and not makeable_slots(occupied))
 
 
 def _asked_misses(requested, spec, lengths, named_parts: bool = False) -> tuple[int, int]:
