@@ -1,6 +1,6 @@
 """Benchmark: the auto-encoder through onnxruntime, one pattern at a time (batch 1), as the service runs it.
 
-    python benchmarks/autoencoder_speed.py [DATA_DIR] [--limit N] [--threads T] [--search-steps S]
+    python benchmarks/autoencoder_speed.py [DATA_DIR] [--limit N] [--threads T] [--search-steps S] [--model-dir DIR]
 
 Prints the median and p90 per pattern of: the encoder session alone, the decoder session alone, one step of the
 code search (the decoder's gradient graph), and the whole path (specification -> tensor -> encoder -> codes ->
@@ -22,6 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from service.inference.autoencoder import PatternAutoEncoderRuntime  # noqa: E402
 from service.inference.code_search import OFFLINE_SEARCH_STEPS  # noqa: E402
+from service.inference.models import MODEL_DIR  # noqa: E402
 from service.pattern.representation import encode_pattern  # noqa: E402
 from service.pattern.spec import load_specification, specification_files  # noqa: E402
 
@@ -34,8 +35,9 @@ def main() -> None:
     parser.add_argument("--limit", type=int, default=200)
     parser.add_argument("--threads", type=int, default=None)
     parser.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS)
+    parser.add_argument("--model-dir", default=str(MODEL_DIR), help="a folder with manifest.json (a candidate's)")
     args = parser.parse_args()
-    runtime = PatternAutoEncoderRuntime(threads=args.threads)
+    runtime = PatternAutoEncoderRuntime(args.model_dir, threads=args.threads)
     specs = [load_specification(p) for p in specification_files(Path(args.data))[: args.limit]]
     encoder_ms, decoder_ms, step_ms, whole_ms, searched_ms = [], [], [], [], []
     for spec in specs:
