@@ -132,6 +132,9 @@ def cmd_install(args) -> int:
     except InstallError as error:
         print(f"install: {error}; nothing was installed", file=sys.stderr)
         return 2
+    except OSError as error:  # a copy that failed (a full disk): the staged copies are removed, the manifest untouched
+        print(f"install stopped: {error}; the manifest is unchanged", file=sys.stderr)
+        return 1
     for name, (before, now) in report.versions.items():
         print(f"installed {name} {now} from {args.source} into {model_dir}" + (f" (was {before})" if before else " (new)"))
     print(f"install: {len(report.copied)} files copied, {len(report.unchanged)} unchanged, {len(report.removed)} removed"

@@ -45,6 +45,12 @@ def latent_space_of(autoencoder) -> dict:
     return entry_latent_space(autoencoder.entry)
 
 
+def reads_latent_space(space: dict, entry: dict) -> bool:
+    """Whether the auto-encoder of manifest entry `entry` writes and reads the codes of `space`, the latent space a
+    generator records (`entry_latent_space`): the same encoder file founded both."""
+    return space["encoder_sha256"] == entry_latent_space(entry)["encoder_sha256"]
+
+
 def entry_latent_space(entry: dict) -> dict:
     """What fixes an auto-encoder's latent space: the float encoder file that first made its codes (its sha256),
     with that auto-encoder's version and latent shape. A generator records the space it learned; the service pairs

@@ -36,14 +36,14 @@ class Installed:
 
 def _check_latent_spaces(models: dict[str, dict]) -> None:
     """`models`: the manifest's entries as they would be after the install."""
-    from .autoencoder import AUTOENCODER, entry_latent_space
+    from .autoencoder import AUTOENCODER, reads_latent_space
     from .pipeline import DIFFUSION
 
     generator, autoencoder = models.get(DIFFUSION), models.get(AUTOENCODER)
     if generator is None or autoencoder is None or "latent_space" not in generator:
         return
     space = generator["latent_space"]
-    if space["encoder_sha256"] != entry_latent_space(autoencoder)["encoder_sha256"]:
+    if not reads_latent_space(space, autoencoder):
         raise InstallError(f"{DIFFUSION} {generator['version']} was trained on the codes of {AUTOENCODER} "
                            f"{space['autoencoder_version']}, and {AUTOENCODER} {autoencoder['version']} writes other "
                            "codes: install the generator trained on its latent with it")

@@ -159,7 +159,7 @@ def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
     """A denoiser and an auto-encoder work together only in the latent space the denoiser was trained in (founded by
     the same encoder file, `entry_latent_space`), and where its slot tokens hold the decoder's latent. Anything else would
     decode noise, so it is refused at load, naming both."""
-    from .autoencoder import latent_space_of
+    from .autoencoder import reads_latent_space
     from .models import ModelUnavailable
 
     size = int(np.prod(denoiser.token_shape))
@@ -167,7 +167,7 @@ def check_latent_space(denoiser: DenoiserRuntime, autoencoder) -> None:
         raise ModelUnavailable(f"{DIFFUSION} {denoiser.entry['version']} samples slot tokens {list(denoiser.token_shape)}, "
                                f"which do not hold the latent {list(autoencoder.latent_shape)} of {autoencoder.name} {autoencoder.version}")
     space = denoiser.latent_space
-    if space is not None and space["encoder_sha256"] != latent_space_of(autoencoder)["encoder_sha256"]:
+    if space is not None and not reads_latent_space(space, autoencoder.entry):
         raise ModelUnavailable(f"{DIFFUSION} {denoiser.entry['version']} was trained on the codes of {autoencoder.name} "
                                f"{space['autoencoder_version']}, not of the installed {autoencoder.version}: export both together")
 
