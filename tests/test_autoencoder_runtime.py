@@ -115,3 +115,20 @@ def test_the_code_search_decodes_real_patterns_as_close_or_closer_than_the_encod
         assert ranks[1] >= ranks[0], folder.name
         closer += l2[1] < l2[0]
     assert closer >= 2  # the search finds closer codes for most patterns, not only equal ones
+
+
+def test_panel_l2_reports_the_median_beside_the_mean_and_merges_per_panel():
+    from conftest import make_skirt_document
+    from service.pattern.metrics import ReconstructionScores
+    from service.pattern.spec import parse_specification
+
+    reference = parse_specification(make_skirt_document())
+    moved = make_skirt_document()
+    moved["pattern"]["panels"]["skirt_front"]["vertices"][1][0] += 40.0  # one panel drawn badly
+    far, near = ReconstructionScores(), ReconstructionScores()
+    far.add(reference, parse_specification(moved), True)
+    near.add(reference, reference, True)
+    far.merge(near)
+    summary = far.summary()
+    assert len(far.panel_l2s) == 4 and summary["panel_l2_median_cm"] == 0.0  # three of four panels exact
+    assert summary["panel_l2_cm"] == pytest.approx(sum(far.panel_l2s) / 4) and summary["panel_l2_cm"] > 1.0

@@ -42,7 +42,7 @@ def format_metrics(metrics: dict) -> str:
     m = metrics
     return (
         f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
-        f"Panel L2 {m['panel_l2_cm']:.3f} cm, Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
+        f"Panel L2 {m['panel_l2_cm']:.3f} cm (median {m.get('panel_l2_median_cm', 0.0):.3f}), Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
         f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%, "
         f"codebook usage {m.get('codebook_usage', 0.0) * 100:.2f}% ({int(m.get('codebook_used', 0))} codes)"
     )

@@ -139,7 +139,7 @@ def format_generation_metrics(metrics: dict, attributes: dict) -> str:
     m = metrics
     text = (
         f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
-        f"Panel L2 {m['panel_l2_cm']:.3f} cm, Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
+        f"Panel L2 {m['panel_l2_cm']:.3f} cm (median {m.get('panel_l2_median_cm', 0.0):.3f}), Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
         f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%, "
         f"attribute accuracy {100 * m['attribute_accuracy']:.1f}% (of the whole design {100 * m.get('attribute_accuracy_design', 0.0):.1f}%), diversity: {100 * m['diversity_panel_sets']:.0f}% of seed pairs "
         f"differ in panels, latent L1 {m['diversity_latent_l1']:.3f}"

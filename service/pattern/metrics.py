@@ -4,7 +4,7 @@ Panels are matched by name (canonical slots make names comparable):
 - Panel Acc: patterns whose panel count is right.
 - Edge Acc: ground-truth panels that come back with the right number of edges.
 - Panel L2 (cm): mean distance of a panel's vertices to the ground truth's, both with the first vertex
-  at the origin (the panel's shape), over panels with the right edge count.
+  at the origin (the panel's shape), over panels with the right edge count; its median over those panels beside it.
 - Rot L2: distance between the panels' rotation quaternions (w >= 0).
 - Transl L2 (cm): distance between the world positions of the panels' first vertices.
 - Stitch Acc: ground-truth stitches (pairs of panel edges) found in the decoded pattern.
@@ -44,7 +44,9 @@ class ReconstructionScores:
     panel_count_right: int = 0
     panels: int = 0
     edge_count_right: int = 0
-    panel_l2_sum: float = 0.0
+    # Each scored panel's L2 (cm), not only their sum: a mean over panels moves by centimetres with one badly drawn
+    # panel (session 30: one generator seed's Panel L2 7.7 -> 11.0 cm), so the median is reported beside it.
+    panel_l2s: list[float] = field(default_factory=list)
     rotation_l2_sum: float = 0.0
     translation_l2_sum: float = 0.0
     placed_panels: int = 0
@@ -77,14 +79,14 @@ class ReconstructionScores:
             self.placed_panels += 1
             if len(candidate.edges) == len(ref.edges):
                 self.edge_count_right += 1
-                self.panel_l2_sum += float(np.linalg.norm(_shape(ref) - _shape(candidate), axis=1).mean())
+                self.panel_l2s.append(float(np.linalg.norm(_shape(ref) - _shape(candidate), axis=1).mean()))
         self.stitches_right += len(_stitch_pairs(reference) & _stitch_pairs(decoded))
 
     def rank(self) -> tuple:
         """How close one scored pattern came, as a key that sorts closer higher: valid, panel count right, panels
         with the right edge count, stitches found, then the lower Panel L2 (on a fresh instance, after one `add`)."""
         return (self.failures == 0, self.panel_count_right, self.edge_count_right, self.stitches_right,
-                -self.panel_l2_sum / max(self.edge_count_right, 1))
+                -sum(self.panel_l2s) / max(self.edge_count_right, 1))
 
     def merge(self, other: "ReconstructionScores") -> None:
         """Add another set of running sums to this one (scores over several subsets -> scores over all)."""
@@ -95,7 +97,8 @@ class ReconstructionScores:
         return {
             "panel_acc": self.panel_count_right / max(self.patterns, 1),
             "edge_acc": self.edge_count_right / max(self.panels, 1),
-            "panel_l2_cm": self.panel_l2_sum / max(self.edge_count_right, 1),
+            "panel_l2_cm": sum(self.panel_l2s) / max(self.edge_count_right, 1),
+            "panel_l2_median_cm": float(np.median(self.panel_l2s)) if self.panel_l2s else 0.0,
             "rotation_l2": self.rotation_l2_sum / max(self.placed_panels, 1),
             "translation_l2_cm": self.translation_l2_sum / max(self.placed_panels, 1),
             "stitch_acc": self.stitches_right / max(self.stitches, 1),
