@@ -43,7 +43,6 @@ class ReconstructionScores:
     patterns: int = 0
     panel_count_right: int = 0
     panels: int = 0
-    edge_count_right: int = 0
     # Each scored panel's L2 (cm), not only their sum: a mean over panels moves by centimetres with one badly drawn
     # panel (session 30: one generator seed's Panel L2 7.7 -> 11.0 cm), so the median is reported beside it.
     panel_l2s: list[float] = field(default_factory=list)
@@ -78,9 +77,13 @@ class ReconstructionScores:
             self.translation_l2_sum += float(np.linalg.norm(t_ref - t_got))
             self.placed_panels += 1
             if len(candidate.edges) == len(ref.edges):
-                self.edge_count_right += 1
                 self.panel_l2s.append(float(np.linalg.norm(_shape(ref) - _shape(candidate), axis=1).mean()))
         self.stitches_right += len(_stitch_pairs(reference) & _stitch_pairs(decoded))
+
+    @property
+    def edge_count_right(self) -> int:
+        """Ground-truth panels that came back with the right edge count: those Panel L2 scored."""
+        return len(self.panel_l2s)
 
     def rank(self) -> tuple:
         """How close one scored pattern came, as a key that sorts closer higher: valid, panel count right, panels
