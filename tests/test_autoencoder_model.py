@@ -382,22 +382,27 @@ def test_a_grown_decoder_decodes_as_before_then_trains_exports_and_loads_with_it
         before = start.decoder(codes)
         grow_decoder(start, start.cfg.depth + 2)
         torch.testing.assert_close(start.decoder(codes), before, atol=0, rtol=0)  # identity blocks: the same decoding
+        grow_decoder(start, head_depth=2)
+        torch.testing.assert_close(start.decoder(codes), before, atol=0, rtol=0)  # identity head blocks too
     assert len(start.decoder.blocks) == start.cfg.decoder_blocks == start.cfg.depth + 2
     assert len(start.encoder.blocks) == start.cfg.depth
+    assert start.cfg.head_depth == 2 and len(start.decoder.to_edges) == 5  # Linear, GELU, 2 head blocks, Linear
     with pytest.raises(ValueError, match="cannot grow"):
         grow_decoder(start, 1)
+    with pytest.raises(ValueError, match="head of 2 blocks cannot grow"):
+        grow_decoder(start, head_depth=1)
 
     (tmp_path / "deep").mkdir()
     config = _tiny_config(tmp_path / "deep", tmp_path / "data", 3, init_from_models=str(models), freeze_encoder=True,
-                          grow_decoder_to=AE_Tiny().depth + 2)
+                          grow_decoder_to=AE_Tiny().depth + 2, grow_head_to=1)
     train(config)
     ckpt = tmp_path / "deep" / "run" / "ckpt.pt"
     tuned = torch.load(ckpt, weights_only=False)
-    assert tuned["model_config"]["decoder_depth"] == AE_Tiny().depth + 2
+    assert tuned["model_config"]["decoder_depth"] == AE_Tiny().depth + 2 and tuned["model_config"]["head_depth"] == 1
     entry = export_autoencoder(ckpt, models, version="0.3.0")
-    assert entry["model_config"]["decoder_depth"] == AE_Tiny().depth + 2
+    assert entry["model_config"]["decoder_depth"] == AE_Tiny().depth + 2 and entry["model_config"]["head_depth"] == 1
     reloaded, _ = installed_autoencoder(models)  # the manifest's config builds the grown decoder its weights fit
-    assert len(reloaded.decoder.blocks) == AE_Tiny().depth + 2
+    assert len(reloaded.decoder.blocks) == AE_Tiny().depth + 2 and reloaded.cfg.head_depth == 1
     runtime = PatternAutoEncoderRuntime(models)
     latent = np.asarray(codes[0].detach(), dtype=np.float64)
     with torch.no_grad():

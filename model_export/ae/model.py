@@ -29,6 +29,10 @@ class AutoEncoderConfig:
     # > 0: the decoder's own block count. Session 30 found the depth-3 decoder short of its own training patterns
     # (Panel L2 0.67 cm there even with 50 search steps), so a decoder may be grown past the encoder it reads.
     decoder_depth: int = 0
+    # Residual MLP blocks in the decoder's output head, between its two layers (`HeadBlock`). The head maps each
+    # 256-wide panel token to the panel's 37 x 29 edge values through one 512-wide hidden layer: session 31 grows
+    # it, because six transformer blocks (which mix panels) barely helped the shapes within a panel.
+    head_depth: int = 0
     heads: int = 4
     edge_hidden: int = 512
     groups: int = 8  # latent vectors per slot
@@ -95,6 +99,19 @@ class Block(nn.Module):
         return x + self.mlp(self.norm2(x))  # (B, S, D)
 
 
+class HeadBlock(nn.Module):
+    """Pre-norm residual MLP over a panel's hidden edge features: (B, 39, H) -> (B, 39, H), H = edge_hidden."""
+
+    def __init__(self, hidden: int):
+        super().__init__()
+        self.norm = nn.LayerNorm(hidden)
+        self.fc1 = nn.Linear(hidden, 2 * hidden)
+        self.fc2 = nn.Linear(2 * hidden, hidden)
+
+    def forward(self, h: torch.Tensor) -> torch.Tensor:
+        return h + self.fc2(F.gelu(self.fc1(self.norm(h))))  # (B, 39, H)
+
+
 class Encoder(nn.Module):
     """Edge rows of each slot -> panel tokens -> transformer -> pre-quantization latent."""
 
@@ -128,8 +145,12 @@ class Decoder(nn.Module):
         self.slot_embed = nn.Parameter(torch.zeros(1, NUM_SLOTS, cfg.width))
         self.blocks = nn.ModuleList([Block(cfg.width, cfg.heads) for _ in range(cfg.decoder_blocks)])
         self.norm = nn.LayerNorm(cfg.width)
+        # Head blocks sit inside the Sequential, between its layers: parameters are listed in the order they run,
+        # which `load_onnx_weights` relies on, and a head without blocks keeps the names of 1.x's files.
         self.to_edges = nn.Sequential(
-            nn.Linear(cfg.width, cfg.edge_hidden), nn.GELU(), nn.Linear(cfg.edge_hidden, MAX_EDGES * NUM_FEATURES)
+            nn.Linear(cfg.width, cfg.edge_hidden), nn.GELU(),
+            *[HeadBlock(cfg.edge_hidden) for _ in range(cfg.head_depth)],
+            nn.Linear(cfg.edge_hidden, MAX_EDGES * NUM_FEATURES),
         )
 
     def forward(self, latent: torch.Tensor) -> torch.Tensor:
@@ -150,15 +171,32 @@ def identity_block(width: int, heads: int) -> Block:
     return block
 
 
-def grow_decoder(model: "PatternAutoEncoder", depth: int) -> None:
-    """Append identity blocks to the decoder until it has `depth`: the grown decoder decodes every code exactly as
-    before, and training starts from there. The encoder, and so every code, is untouched."""
+def identity_head_block(hidden: int) -> HeadBlock:
+    """A head block whose residual branch starts at zero: the identity until trained."""
+    block = HeadBlock(hidden)
+    nn.init.zeros_(block.fc2.weight)
+    nn.init.zeros_(block.fc2.bias)
+    return block
+
+
+def grow_decoder(model: "PatternAutoEncoder", depth: int = 0, head_depth: int = 0) -> None:
+    """Append identity blocks to the decoder until it has `depth` transformer blocks and `head_depth` head blocks
+    (0: leave that part as it is): the grown decoder decodes every code exactly as before, and training starts from
+    there. The encoder, and so every code, is untouched."""
     cfg = model.cfg
-    if depth < cfg.decoder_blocks:
+    if depth and depth < cfg.decoder_blocks:
         raise ValueError(f"a decoder of {cfg.decoder_blocks} blocks cannot grow to {depth}")
-    for _ in range(depth - cfg.decoder_blocks):
+    if head_depth and head_depth < cfg.head_depth:
+        raise ValueError(f"a head of {cfg.head_depth} blocks cannot grow to {head_depth}")
+    for _ in range(max(0, depth - cfg.decoder_blocks)):
         model.decoder.blocks.append(identity_block(cfg.width, cfg.heads))
-    cfg.decoder_depth = depth
+    if depth:
+        cfg.decoder_depth = depth
+    if head_depth > cfg.head_depth:
+        layers = list(model.decoder.to_edges)
+        added = [identity_head_block(cfg.edge_hidden) for _ in range(head_depth - cfg.head_depth)]
+        model.decoder.to_edges = nn.Sequential(*layers[:-1], *added, layers[-1])  # new blocks before the last layer
+        cfg.head_depth = head_depth
 
 
 class PatternAutoEncoder(nn.Module):

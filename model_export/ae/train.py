@@ -57,6 +57,8 @@ class TrainConfig:
     # > 0 with `init_from_models`: grow the installed decoder to this many blocks (`grow_decoder`, identity blocks
     # appended) before training it.
     grow_decoder_to: int = 0
+    # > 0 with `init_from_models`: grow the installed decoder's output head to this many head blocks (`grow_decoder`).
+    grow_head_to: int = 0
     # > 0: leave out the patterns with a standardized feature beyond this magnitude (`within_range`). Random engine
     # designs include panels metres wide, whose squared errors would outweigh the rest of a batch.
     max_standardized_value: float = 0.0
@@ -218,10 +220,10 @@ def train(cfg: TrainConfig) -> dict:
     else:
         model_cfg = start_model.cfg if start_model is not None else cfg.model_config()
     model = start_model if start_model is not None else PatternAutoEncoder(model_cfg)
-    if cfg.grow_decoder_to and not resume:
+    if (cfg.grow_decoder_to or cfg.grow_head_to) and not resume:
         if start_model is None:
-            raise ValueError("grow_decoder_to grows an installed decoder: name it with init_from_models")
-        grow_decoder(model, cfg.grow_decoder_to)
+            raise ValueError("grow_decoder_to and grow_head_to grow an installed decoder: name it with init_from_models")
+        grow_decoder(model, cfg.grow_decoder_to, cfg.grow_head_to)
     if cfg.freeze_encoder and cfg.freeze_decoder:
         raise ValueError("freeze_encoder and freeze_decoder together leave nothing to train")
     if cfg.freeze_encoder:
