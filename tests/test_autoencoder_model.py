@@ -139,6 +139,24 @@ def test_training_runs_checkpoints_plots_and_resumes(tmp_path):
     assert torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["step"] == 6
 
 
+def test_a_resumed_run_averages_its_first_training_window_over_the_steps_it_ran(tmp_path, monkeypatch):
+    import model_export.ae.train as ae_train
+
+    real_losses = ae_train.autoencoder_losses
+
+    def with_probe(*args, **kwargs):  # a term worth exactly 1 at every step: each window's mean must be 1
+        return {**real_losses(*args, **kwargs), "probe": torch.tensor(1.0)}
+
+    monkeypatch.setattr(ae_train, "autoencoder_losses", with_probe)
+    _write_samples(tmp_path / "data", 8)
+    train(_tiny_config(tmp_path, tmp_path / "data", 3))  # windows end at steps 2 and 3 (eval_interval 2)
+    train(_tiny_config(tmp_path, tmp_path / "data", 6))  # resumed at 3: its first window is step 4 alone
+    history = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["history"]
+    windows = [(h["step"], h["probe"]) for h in history if h["split"] == "train"]
+    assert [step for step, _ in windows] == [2, 3, 4, 6]
+    assert all(probe == pytest.approx(1.0) for _, probe in windows)
+
+
 def test_training_with_the_vertex_and_placement_losses_weighted_records_them(tmp_path):
     _write_samples(tmp_path / "data", 8)
     train(_tiny_config(tmp_path, tmp_path / "data", 2, loss_weights=[5.0, 1.0, 1.0, 1.0, 2.0, 3.0]))

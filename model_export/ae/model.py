@@ -30,8 +30,8 @@ class AutoEncoderConfig:
     # (Panel L2 0.67 cm there even with 50 search steps), so a decoder may be grown past the encoder it reads.
     decoder_depth: int = 0
     # Residual MLP blocks in the decoder's output head, between its two layers (`HeadBlock`). The head maps each
-    # 256-wide panel token to the panel's 37 x 29 edge values through one 512-wide hidden layer: session 31 grows
-    # it, because six transformer blocks (which mix panels) barely helped the shapes within a panel.
+    # 256-wide panel token to the panel's 37 x 29 edge values through one 512-wide hidden layer; session 31 grew it
+    # by two blocks (capacity per panel, where six transformer blocks add it across panels) and gained as little.
     head_depth: int = 0
     heads: int = 4
     edge_hidden: int = 512

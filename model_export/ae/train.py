@@ -250,6 +250,7 @@ def train(cfg: TrainConfig) -> dict:
     generator = torch.Generator().manual_seed(cfg.seed + step)
     progress = tqdm(total=cfg.max_steps, initial=step, desc="train ae", unit="step")
     running: dict[str, float] = {}
+    running_steps = 0  # the steps summed in `running`: a resumed run's first window starts between evaluations
     model.train()
     while step < cfg.max_steps and (elapsed_before + time.time() - started) / 60 < cfg.max_minutes:
         index = torch.randint(len(train_ids), (cfg.batch_size,), generator=generator)
@@ -265,11 +266,11 @@ def train(cfg: TrainConfig) -> dict:
         step += 1
         for key, value in losses.items():
             running[key] = running.get(key, 0.0) + float(value.detach())
+        running_steps += 1
         progress.update(1)
         if step % cfg.eval_interval == 0 or step == cfg.max_steps:
-            count = cfg.eval_interval if step % cfg.eval_interval == 0 else step % cfg.eval_interval
-            history.append({"split": "train", "step": step, **{k: v / count for k, v in running.items()}})
-            running = {}
+            history.append({"split": "train", "step": step, **{k: v / running_steps for k, v in running.items()}})
+            running, running_steps = {}, 0
             val = evaluate_split(model, val_split, scales, cfg)
             history.append({"split": "val", "step": step, **val})
             progress.set_postfix(val_loss=f"{val['loss']:.4f}", edge_cm=f"{val['edge_vector_cm']:.3f}")
