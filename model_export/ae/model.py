@@ -162,20 +162,24 @@ class Decoder(nn.Module):
         return out.reshape(-1, NUM_SLOTS * MAX_EDGES, NUM_FEATURES)  # (B, 1443, 29)
 
 
+def zero_residual_outputs(*layers: nn.Linear) -> None:
+    """Zero the last layers of residual branches, so that a new block starts as the identity."""
+    for layer in layers:
+        nn.init.zeros_(layer.weight)
+        nn.init.zeros_(layer.bias)
+
+
 def identity_block(width: int, heads: int) -> Block:
     """A block whose residual branches start at zero (their output projections zeroed): the identity until trained."""
     block = Block(width, heads)
-    for last in (block.attn.out_proj, block.mlp[-1]):
-        nn.init.zeros_(last.weight)
-        nn.init.zeros_(last.bias)
+    zero_residual_outputs(block.attn.out_proj, block.mlp[-1])
     return block
 
 
 def identity_head_block(hidden: int) -> HeadBlock:
     """A head block whose residual branch starts at zero: the identity until trained."""
     block = HeadBlock(hidden)
-    nn.init.zeros_(block.fc2.weight)
-    nn.init.zeros_(block.fc2.bias)
+    zero_residual_outputs(block.fc2)
     return block
 
 
