@@ -9,7 +9,7 @@ from tqdm import tqdm
 
 from model_export.data import Sample
 from service.inference.autoencoder import PatternAutoEncoderRuntime
-from service.pattern.metrics import ReconstructionScores, codebook_usage
+from service.pattern.metrics import ReconstructionScores, codebook_usage, format_table2
 from service.pattern.representation import RepresentationError
 from service.pattern.spec import SpecificationError
 
@@ -41,8 +41,6 @@ def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sampl
 def format_metrics(metrics: dict) -> str:
     m = metrics
     return (
-        f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
-        f"Panel L2 {m['panel_l2_cm']:.3f} cm (median {m.get('panel_l2_median_cm', 0.0):.3f}), Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
-        f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%, "
+        format_table2(m) + ", "
         f"codebook usage {m.get('codebook_usage', 0.0) * 100:.2f}% ({int(m.get('codebook_used', 0))} codes)"
     )

@@ -22,7 +22,7 @@ from service.conditions.body import complete_measurements
 from service.conditions.captions import caption_variants, prompt_attributes
 from service.conditions.sketch import clean_drawings
 from service.inference.pipeline import GenerationFailed, GenerationRequest, PatternGenerator
-from service.pattern.metrics import ReconstructionScores
+from service.pattern.metrics import ReconstructionScores, format_table2
 
 CONDITIONS = ("text", "sketch", "body")
 
@@ -138,9 +138,7 @@ def record_generation_metrics(model_dir, conditions: tuple[str, ...], result: di
 def format_generation_metrics(metrics: dict, attributes: dict) -> str:
     m = metrics
     text = (
-        f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
-        f"Panel L2 {m['panel_l2_cm']:.3f} cm (median {m.get('panel_l2_median_cm', 0.0):.3f}), Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
-        f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%, "
+        format_table2(m) + ", "
         f"attribute accuracy {100 * m['attribute_accuracy']:.1f}% (of the whole design {100 * m.get('attribute_accuracy_design', 0.0):.1f}%), diversity: {100 * m['diversity_panel_sets']:.0f}% of seed pairs "
         f"differ in panels, latent L1 {m['diversity_latent_l1']:.3f}"
     )

@@ -115,3 +115,14 @@ def codebook_usage(codes: np.ndarray, levels: int) -> tuple[int, float]:
     flat = np.round(codes.reshape(-1, codes.shape[-1]) * levels).astype(np.int8)
     used = len(np.unique(flat, axis=0))
     return used, used / float((2 * levels + 1) ** codes.shape[-1])
+
+
+def format_table2(m: dict) -> str:
+    """The Table-2 figures of `ReconstructionScores.summary()` as one line, which the auto-encoder's and the
+    generator's evaluation lines both start with."""
+    return (
+        f"patterns {int(m['patterns'])}: Panel Acc {100 * m['panel_acc']:.2f}%, Edge Acc {100 * m['edge_acc']:.2f}%, "
+        f"Panel L2 {m['panel_l2_cm']:.3f} cm (median {m.get('panel_l2_median_cm', 0.0):.3f}), "
+        f"Rot L2 {m['rotation_l2']:.4f}, Transl L2 {m['translation_l2_cm']:.3f} cm, "
+        f"Stitch Acc {100 * m['stitch_acc']:.2f}%, Failure rate {100 * m['failure_rate']:.2f}%"
+    )
