@@ -429,6 +429,70 @@ def test_a_grown_decoder_decodes_as_before_then_trains_exports_and_loads_with_it
     assert np.abs(got - expected).max() < 0.05 * max(1.0, np.abs(expected).max())  # the int8 file, as served
 
 
+def test_a_grown_latent_decodes_as_before_keeps_its_base_codes_and_exports_in_its_parents_latent_space(tmp_path):
+    from model_export.ae.export import export_autoencoder, installed_autoencoder
+    from model_export.ae.model import grow_latent
+    from service.inference.autoencoder import PatternAutoEncoderRuntime, latent_space_of
+    from service.pattern.representation import encode_pattern
+
+    models, parent = _export_tiny_trained(tmp_path)
+    space = latent_space_of(PatternAutoEncoderRuntime(models))
+    start, stats = installed_autoencoder(models)
+    groups = start.cfg.groups
+    spec = parse_specification(make_skirt_document())
+    x = torch.from_numpy(standardize(encode_pattern(spec).edge_features, stats).astype(np.float32))[None]
+    with torch.no_grad():
+        before, codes = start(x)
+        grow_latent(start, 2 * groups)
+        after, grown_codes = start(x)
+    torch.testing.assert_close(after, before, atol=0, rtol=0)  # the new groups are read through zero weights
+    by_slot = grown_codes.reshape(1, rep.NUM_SLOTS, 2 * groups, -1)
+    torch.testing.assert_close(by_slot[:, :, :groups].reshape(codes.shape), codes, atol=0, rtol=0)  # the base codes
+    assert (by_slot[:, :, groups:] != 0).any()  # the new groups are written: their decoder weights get a gradient
+    assert (start.cfg.groups, start.cfg.base_groups) == (2 * groups, groups)
+    with pytest.raises(ValueError, match="cannot grow"):
+        grow_latent(start, groups)
+
+    (tmp_path / "grown").mkdir()
+    config = _tiny_config(tmp_path / "grown", tmp_path / "data", 3, init_from_models=str(models), grow_latent_to=2 * groups,
+                          freeze_base_codes=True, extra_group_dropout=0.5)
+    train(config)
+    ckpt = tmp_path / "grown" / "run" / "ckpt.pt"
+    tuned = torch.load(ckpt, weights_only=False)
+    assert "base_edge_vector_cm" in tuned["history"][-1]  # the base codes alone are validated too
+    base_rows = groups * start.cfg.latent_dim
+    for name, value in tuned["model"].items():
+        if name.startswith("encoder.to_latent."):  # the base codes' rows stay, the new groups' rows train
+            assert torch.equal(value[:base_rows], start.state_dict()[name][:base_rows]), name
+            assert not torch.equal(value[base_rows:], start.state_dict()[name][base_rows:]), name
+        elif name.startswith("encoder."):
+            assert torch.equal(value, start.state_dict()[name]), name
+    assert any(not torch.equal(v, start.state_dict()[k]) for k, v in tuned["model"].items() if k.startswith("decoder."))
+
+    entry = export_autoencoder(ckpt, models, version="0.4.0")
+    assert entry["latent_space"] == space and entry["fine_tuned_from"]["kept"] == ["base codes"]
+    assert entry["latent_shape"] == [rep.NUM_SLOTS * 2 * groups, start.cfg.latent_dim]
+    runtime = PatternAutoEncoderRuntime(models, reference=True)
+    assert latent_space_of(runtime) == space and runtime.latent_shape == (rep.NUM_SLOTS * 2 * groups, start.cfg.latent_dim)
+    whole = runtime.encode_latent(spec)
+    np.testing.assert_array_equal(whole.reshape(rep.NUM_SLOTS, 2 * groups, -1)[:, :groups].reshape(codes.shape[1:]),
+                                  codes[0].numpy())  # the parent's codes, in each slot's first groups
+
+    # A folder whose encoder is another network is refused: its codes are not the base codes this latent grew from.
+    other = tmp_path / "other"
+    torch.manual_seed(1)
+    export_onnx(PatternAutoEncoder(AE_Tiny()).eval(), other)
+    with pytest.raises(ValueError, match="not the frozen encoder"):
+        export_autoencoder(ckpt, other)
+
+
+def test_frozen_base_codes_need_a_grown_latent(tmp_path):
+    models, _ = _export_tiny_trained(tmp_path)
+    (tmp_path / "grown").mkdir()
+    with pytest.raises(ValueError, match="grow_latent_to"):
+        train(_tiny_config(tmp_path / "grown", tmp_path / "data", 1, init_from_models=str(models), freeze_base_codes=True))
+
+
 def test_growing_a_decoder_needs_an_installed_one(tmp_path):
     _write_samples(tmp_path / "data", 4)
     with pytest.raises(ValueError, match="init_from_models"):

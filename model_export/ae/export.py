@@ -124,6 +124,7 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
     """Export a checkpoint into `model_dir` (the float encoder and decoder and their int8 versions) and record
     it in the manifest; returns the manifest entry."""
     model, ckpt = load_checkpoint(ckpt_path)
+    train_config = ckpt["config"]
     # A fine-tune of one half keeps the other half's installed files, byte for byte: the generator's latent space is
     # named by the float encoder's sha256, and an export of the same weights by another torch writes other bytes
     # (session 11: 1.1.1's encoder exported again differed), which would make the installed generator refuse it.
@@ -132,11 +133,15 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
     for role, keep in kept.items():
         if keep:
             check_network_file(model, Path(model_dir) / (ENCODER_FILE if role == "encoder" else DECODER_FILE), role)
-    parent = read_manifest(model_dir)["models"].get(AUTOENCODER) if any(kept.values()) else None
+    # A grown latent whose base codes stayed frozen (`freeze_base_codes`) writes the installed encoder's codes in
+    # each slot's first groups: its latent space is the parent's, which its generator draws, and its files are new.
+    grown = bool(train_config.get("freeze_base_codes")) and (Path(model_dir) / ENCODER_FILE).exists()
+    if grown:
+        check_network_file(model, Path(model_dir) / ENCODER_FILE, "encoder", base_groups=model.cfg.base_groups)
+    parent = read_manifest(model_dir)["models"].get(AUTOENCODER) if any(kept.values()) or grown else None
     export_onnx(model, model_dir, encoder=not kept["encoder"], decoder=not kept["decoder"])
     stats = FeatureStatistics.from_json(ckpt["stats"])
     stats.save(Path(model_dir) / STATS_FILE)
-    train_config = ckpt["config"]
     entry = {
         "name": AUTOENCODER,
         "version": version,
@@ -161,7 +166,8 @@ def export_autoencoder(ckpt_path: str | Path, model_dir: str | Path = MODEL_DIR,
         # The fine-tuned half reads or writes the parent's codes: the latent space, and the codes that hold a slot
         # empty in it (which the generator learned), stay the parent's.
         entry["latent_space"] = entry_latent_space(parent)
-        entry["fine_tuned_from"] = {"version": parent["version"], "kept": [role for role, keep in kept.items() if keep],
+        entry["fine_tuned_from"] = {"version": parent["version"],
+                                    "kept": [role for role, keep in kept.items() if keep] + (["base codes"] if grown else []),
                                     "metrics": parent.get("metrics", {})}
         if "fine_tuned_from" in parent:  # the lineage, parent by parent
             entry["fine_tuned_from"]["fine_tuned_from"] = parent["fine_tuned_from"]
@@ -190,10 +196,12 @@ def export_decoder_gradient(model_dir: str | Path = MODEL_DIR, model: PatternAut
     return entry
 
 
-def check_network_file(model: PatternAutoEncoder, path: str | Path, role: str, atol: float = 1e-4) -> None:
+def check_network_file(model: PatternAutoEncoder, path: str | Path, role: str, atol: float = 1e-4,
+                       base_groups: int = 0) -> None:
     """Raise unless the ONNX file of `role` ("encoder" or "decoder") computes the checkpoint's network (the bounded
     latent, or the decoder's output, within `atol` on a fixed random input): a frozen half kept from the installed
-    files must be the one the other half was trained with."""
+    files must be the one the other half was trained with. `base_groups` > 0: the file is the encoder whose latent the
+    checkpoint grew from, whose codes the checkpoint writes in each slot's first `base_groups` groups."""
     import onnxruntime as ort
 
     rng = np.random.default_rng(0)
@@ -206,6 +214,9 @@ def check_network_file(model: PatternAutoEncoder, path: str | Path, role: str, a
         network, feed = model.decoder, "latent"
     with torch.no_grad():
         expected = network(torch.from_numpy(x)).numpy()
+    if base_groups:
+        cfg = model.cfg
+        expected = expected.reshape(1, NUM_SLOTS, cfg.groups, cfg.latent_dim)[:, :, :base_groups].reshape(1, -1, cfg.latent_dim)
     mismatch = (f"{path} is not the frozen {role} of this checkpoint: export into a folder that holds "
                 "the auto-encoder it was fine-tuned from")
     try:

@@ -36,6 +36,9 @@ class AutoEncoderConfig:
     heads: int = 4
     edge_hidden: int = 512
     groups: int = 8  # latent vectors per slot
+    # > 0: only each slot's first `base_groups` groups are the codes a generator reads; the rest refine them (a latent
+    # grown by `grow_latent`, trained with the extra groups zeroed part of the time so that base codes alone decode).
+    base_groups: int = 0
     latent_dim: int = 6
     levels: int = 2  # n of the FSQ: 2n + 1 values per latent dimension
 
@@ -201,6 +204,39 @@ def grow_decoder(model: "PatternAutoEncoder", depth: int = 0, head_depth: int = 
         added = [identity_head_block(cfg.edge_hidden) for _ in range(head_depth - cfg.head_depth)]
         model.decoder.to_edges = nn.Sequential(*layers[:-1], *added, layers[-1])  # new blocks before the last layer
         cfg.head_depth = head_depth
+
+
+def grow_latent(model: "PatternAutoEncoder", groups: int) -> None:
+    """Give every slot `groups` latent vectors instead of `cfg.groups`; the old ones become the base codes
+    (`base_groups`). Session 31 found the codes, not the decoder, limiting Panel L2: 48 values of 5 levels a slot.
+    The new groups follow the old ones in each slot's block of the latent. The decoder reads them through zero
+    weights, so it decodes every pattern exactly as before; the encoder writes them through fresh weights (not zero:
+    codes that all round to 0 would give the decoder's new weights no gradient)."""
+    cfg = model.cfg
+    if groups <= cfg.groups:
+        raise ValueError(f"a latent of {cfg.groups} groups a slot cannot grow to {groups}")
+    old, new = cfg.groups * cfg.latent_dim, groups * cfg.latent_dim
+    to_latent, from_latent = model.encoder.to_latent, model.decoder.from_latent
+    grown_to = nn.Linear(cfg.width, new)
+    nn.init.xavier_uniform_(grown_to.weight)
+    nn.init.zeros_(grown_to.bias)
+    grown_from = nn.Linear(new, cfg.width)
+    nn.init.zeros_(grown_from.weight)
+    with torch.no_grad():
+        grown_to.weight[:old] = to_latent.weight  # (G'd, D): the old codes' rows first
+        grown_to.bias[:old] = to_latent.bias
+        grown_from.weight[:, :old] = from_latent.weight  # (D, G'd): the new codes' columns zero
+        grown_from.bias.copy_(from_latent.bias)
+    model.encoder.to_latent, model.decoder.from_latent = grown_to, grown_from
+    cfg.base_groups = cfg.base_groups or cfg.groups
+    cfg.groups = groups
+
+
+def extra_group_mask(cfg: AutoEncoderConfig) -> torch.Tensor:
+    """(39 G, 1) float: 1 on the latent's tokens past each slot's base groups, 0 on the base codes."""
+    extra = torch.zeros(NUM_SLOTS, cfg.groups, 1)
+    extra[:, cfg.base_groups or cfg.groups:] = 1.0
+    return extra.reshape(NUM_SLOTS * cfg.groups, 1)
 
 
 class PatternAutoEncoder(nn.Module):

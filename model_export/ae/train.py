@@ -25,7 +25,7 @@ import torch
 from tqdm import tqdm
 
 from model_export.ae.losses import autoencoder_losses
-from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, grow_decoder
+from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, extra_group_mask, grow_decoder, grow_latent
 from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, split_samples
 from service.pattern import representation as rep
 from service.pattern.standardization import FeatureStatistics, compute_statistics, standardize
@@ -59,6 +59,14 @@ class TrainConfig:
     grow_decoder_to: int = 0
     # > 0 with `init_from_models`: grow the installed decoder's output head to this many head blocks (`grow_decoder`).
     grow_head_to: int = 0
+    # > 0 with `init_from_models`: grow the installed latent to this many groups a slot (`grow_latent`); the installed
+    # groups become the base codes. With `freeze_base_codes` the encoder's trunk and its base-code rows stay as
+    # installed, so the base codes are exactly the generator's latent space; the new rows and the decoder train.
+    grow_latent_to: int = 0
+    freeze_base_codes: bool = False
+    # The chance that a training pattern's extra groups are zeroed: the decoder learns to decode base codes alone
+    # (what a generator trained on the base latent draws) as well as the whole latent.
+    extra_group_dropout: float = 0.0
     # > 0: leave out the patterns with a standardized feature beyond this magnitude (`within_range`). Random engine
     # designs include panels metres wide, whose squared errors would outweigh the rest of a batch.
     max_standardized_value: float = 0.0
@@ -126,16 +134,26 @@ def loss_scales(stats: FeatureStatistics) -> dict[str, torch.Tensor]:
             "translation_std": as_tensor(stats.std[rep.TRANSLATION])}
 
 
+def reconstruct(model: PatternAutoEncoder, x: torch.Tensor, extra_kept: torch.Tensor | None = None) -> torch.Tensor:
+    """Standardized features (B, R, 29) -> the decoder's outputs (B, R, 29). `extra_kept` (B,) float: 0 zeroes that
+    pattern's extra latent groups (past the base codes), 1 keeps them; None keeps all."""
+    z_hat = model.quantize(model.encoder(x))  # (B, 39 G, d)
+    if extra_kept is not None:
+        extra = extra_group_mask(model.cfg)  # (39 G, 1)
+        z_hat = z_hat * (1.0 - extra * (1.0 - extra_kept[:, None, None]))  # (B, 39 G, d)
+    return model.decoder(z_hat)
+
+
 @torch.no_grad()
-def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig) -> dict[str, float]:
+def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig, base_codes_only: bool = False) -> dict[str, float]:
     """Mean losses over a split, plus the mean edge-vector error in cm on real edges. `scales`: the losses' cm
-    statistics (`loss_scales`)."""
+    statistics (`loss_scales`). `base_codes_only`: decode each pattern's base codes alone, its extra groups zeroed."""
     model.eval()
     totals: dict[str, float] = {}
     vector_err, n_edges = 0.0, 0
     for start in range(0, len(split.ids), cfg.batch_size):
         x = split.features[start : start + cfg.batch_size]
-        pred, _ = model(x)
+        pred = reconstruct(model, x, torch.zeros(len(x)) if base_codes_only else None)
         losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], weights=cfg.loss_weights, **scales)
         for key, value in losses.items():
             totals[key] = totals.get(key, 0.0) + float(value) * len(x)
@@ -166,7 +184,10 @@ def plot_history(history: list[dict], path: str | Path) -> None:
     for key in ("loss", "rec", "bce") + optional:
         axes[1].plot([h["step"] for h in val], [h[key] for h in val], marker="o", label=f"val {key}")
     axes[1].set_yscale("log"); axes[1].set_xlabel("step"); axes[1].legend(fontsize=7); axes[1].set_title("validation losses")
-    axes[2].plot([h["step"] for h in val], [h["edge_vector_cm"] for h in val], marker="o")
+    axes[2].plot([h["step"] for h in val], [h["edge_vector_cm"] for h in val], marker="o", label="whole latent")
+    if val and all("base_edge_vector_cm" in h for h in val):  # a grown latent: its base codes alone as well
+        axes[2].plot([h["step"] for h in val], [h["base_edge_vector_cm"] for h in val], marker="o", label="base codes alone")
+        axes[2].legend(fontsize=7)
     axes[2].set_yscale("log"); axes[2].set_xlabel("step"); axes[2].set_title("validation edge-vector error (cm)")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -220,18 +241,34 @@ def train(cfg: TrainConfig) -> dict:
     else:
         model_cfg = start_model.cfg if start_model is not None else cfg.model_config()
     model = start_model if start_model is not None else PatternAutoEncoder(model_cfg)
-    if (cfg.grow_decoder_to or cfg.grow_head_to) and not resume:
+    if (cfg.grow_decoder_to or cfg.grow_head_to or cfg.grow_latent_to) and not resume:
         if start_model is None:
-            raise ValueError("grow_decoder_to and grow_head_to grow an installed decoder: name it with init_from_models")
+            raise ValueError("grow_decoder_to, grow_head_to and grow_latent_to grow an installed auto-encoder: name it "
+                             "with init_from_models")
         grow_decoder(model, cfg.grow_decoder_to, cfg.grow_head_to)
+        if cfg.grow_latent_to:
+            grow_latent(model, cfg.grow_latent_to)
     if cfg.freeze_encoder and cfg.freeze_decoder:
         raise ValueError("freeze_encoder and freeze_decoder together leave nothing to train")
     if cfg.freeze_encoder:
         model.encoder.requires_grad_(False)
     if cfg.freeze_decoder:
         model.decoder.requires_grad_(False)
+    frozen_rows = []  # parameters trained only past their first rows (the base codes' rows of `to_latent`)
+    if cfg.freeze_base_codes:
+        if not model_cfg.base_groups:
+            raise ValueError("freeze_base_codes keeps the base codes of a grown latent: grow it with grow_latent_to")
+        model.encoder.requires_grad_(False)
+        base_rows = model_cfg.base_groups * model_cfg.latent_dim
+        for param in (model.encoder.to_latent.weight, model.encoder.to_latent.bias):
+            param.requires_grad_(True)
+            param.register_hook(lambda grad, rows=base_rows: torch.cat([torch.zeros_like(grad[:rows]), grad[rows:]]))
+            frozen_rows.append(param)
     trained = [p for p in model.parameters() if p.requires_grad]
-    optimizer = torch.optim.AdamW(trained, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    # Weight decay would shrink the frozen rows, which get no gradient: their parameters are not decayed.
+    decayed = [p for p in trained if not any(p is q for q in frozen_rows)]
+    optimizer = torch.optim.AdamW([{"params": decayed}, {"params": frozen_rows, "weight_decay": 0.0}],
+                                  lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, [], 0.0
     if resume:
         model.load_state_dict(resume["model"])
@@ -257,7 +294,10 @@ def train(cfg: TrainConfig) -> dict:
         x, pairs = train_split.features[index], train_split.pairs[index]
         for group in optimizer.param_groups:
             group["lr"] = learning_rate(cfg, step)
-        pred, _ = model(x)
+        kept = None
+        if cfg.extra_group_dropout > 0:
+            kept = (torch.rand(len(x), generator=generator) >= cfg.extra_group_dropout).float()  # (B,)
+        pred = reconstruct(model, x, kept)
         losses = autoencoder_losses(pred, x, pairs, weights=cfg.loss_weights, **scales)
         optimizer.zero_grad(set_to_none=True)
         losses["loss"].backward()
@@ -272,12 +312,16 @@ def train(cfg: TrainConfig) -> dict:
             history.append({"split": "train", "step": step, **{k: v / running_steps for k, v in running.items()}})
             running, running_steps = {}, 0
             val = evaluate_split(model, val_split, scales, cfg)
+            if model_cfg.base_groups:
+                val["base_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, True)["edge_vector_cm"]
             history.append({"split": "val", "step": step, **val})
             progress.set_postfix(val_loss=f"{val['loss']:.4f}", edge_cm=f"{val['edge_vector_cm']:.3f}")
             save()
             plot_history(history, cfg.plot_path)
     progress.close()
     val = evaluate_split(model, val_split, scales, cfg)
+    if model_cfg.base_groups:
+        val["base_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, True)["edge_vector_cm"]
     history.append({"split": "val", "step": step, **val})
     save()
     plot_history(history, cfg.plot_path)
