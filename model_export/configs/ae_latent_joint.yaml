@@ -5,6 +5,7 @@
 # encoder trains with the decoder, so the trunk can learn what the base codes leave out. Data, learning rate and
 # schedule as ae_latent_grown.yaml; the base codes alone are still validated (`base_edge_vector_cm`), which shows
 # how much the new groups carry.
+# The run stopped at 85 minutes (step 4,790) and was resumed with 110 to finish its schedule.
 data_dirs: ["../shared/data/garmentcodedata", "runs/engine_mean", "runs/engine_mean21"]
 out_dir: runs/ae_latent_joint
 model: AE-S
@@ -20,7 +21,7 @@ min_learning_rate: 0.000005
 weight_decay: 0.01
 warmup_steps: 100
 max_steps: 6000
-max_minutes: 85
+max_minutes: 110
 eval_interval: 250
 loss_weights: [5.0, 1.0, 3.0, 1.0, 5.0, 10.0]
 threads: 2
