@@ -283,6 +283,12 @@ def train(cfg: TrainConfig) -> dict:
             "val_ids": val_ids, "elapsed_s": elapsed_before + (time.time() - started),
         }, ckpt_path)
 
+    def validation() -> dict[str, float]:
+        val = evaluate_split(model, val_split, scales, cfg)
+        if model_cfg.base_groups:  # a grown latent: how far its base codes alone decode
+            val["base_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, True)["edge_vector_cm"]
+        return val
+
     started = time.time()
     generator = torch.Generator().manual_seed(cfg.seed + step)
     progress = tqdm(total=cfg.max_steps, initial=step, desc="train ae", unit="step")
@@ -311,17 +317,13 @@ def train(cfg: TrainConfig) -> dict:
         if step % cfg.eval_interval == 0 or step == cfg.max_steps:
             history.append({"split": "train", "step": step, **{k: v / running_steps for k, v in running.items()}})
             running, running_steps = {}, 0
-            val = evaluate_split(model, val_split, scales, cfg)
-            if model_cfg.base_groups:
-                val["base_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, True)["edge_vector_cm"]
+            val = validation()
             history.append({"split": "val", "step": step, **val})
             progress.set_postfix(val_loss=f"{val['loss']:.4f}", edge_cm=f"{val['edge_vector_cm']:.3f}")
             save()
             plot_history(history, cfg.plot_path)
     progress.close()
-    val = evaluate_split(model, val_split, scales, cfg)
-    if model_cfg.base_groups:
-        val["base_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, True)["edge_vector_cm"]
+    val = validation()
     history.append({"split": "val", "step": step, **val})
     save()
     plot_history(history, cfg.plot_path)
