@@ -36,8 +36,8 @@ class AutoEncoderConfig:
     heads: int = 4
     edge_hidden: int = 512
     groups: int = 8  # latent vectors per slot
-    # > 0: only each slot's first `base_groups` groups are the codes a generator reads; the rest refine them (a latent
-    # grown by `grow_latent`, trained with the extra groups zeroed part of the time so that base codes alone decode).
+    # > 0: a latent grown by `grow_latent`; each slot's first `base_groups` groups are those it started with (the base
+    # codes, which `freeze_base_codes` keeps as they were), the rest were added.
     base_groups: int = 0
     latent_dim: int = 6
     levels: int = 2  # n of the FSQ: 2n + 1 values per latent dimension
