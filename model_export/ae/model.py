@@ -262,8 +262,13 @@ class PatternAutoEncoder(nn.Module):
     def quantize(self, z: torch.Tensor) -> torch.Tensor:
         return fsq(z, self.cfg.levels)
 
-    def forward(self, features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward(self, features: torch.Tensor, extra_kept: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """`extra_kept` (B,) float, for a grown latent: 0 zeroes that pattern's extra groups (past its base codes)
+        before decoding, 1 keeps them; None keeps all."""
         z_hat = self.quantize(self.encoder(features))  # (B, 39 G, d)
+        if extra_kept is not None:
+            extra = extra_group_mask(self.cfg)  # (39 G, 1)
+            z_hat = z_hat * (1.0 - extra * (1.0 - extra_kept[:, None, None]))  # (B, 39 G, d)
         return self.decoder(z_hat), z_hat  # (B, 1443, 29), (B, 39 G, d)
 
 

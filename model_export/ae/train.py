@@ -25,7 +25,7 @@ import torch
 from tqdm import tqdm
 
 from model_export.ae.losses import autoencoder_losses
-from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, extra_group_mask, grow_decoder, grow_latent
+from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, grow_decoder, grow_latent
 from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, split_samples
 from service.pattern import representation as rep
 from service.pattern.standardization import FeatureStatistics, compute_statistics, standardize
@@ -134,16 +134,6 @@ def loss_scales(stats: FeatureStatistics) -> dict[str, torch.Tensor]:
             "translation_std": as_tensor(stats.std[rep.TRANSLATION])}
 
 
-def reconstruct(model: PatternAutoEncoder, x: torch.Tensor, extra_kept: torch.Tensor | None = None) -> torch.Tensor:
-    """Standardized features (B, R, 29) -> the decoder's outputs (B, R, 29). `extra_kept` (B,) float: 0 zeroes that
-    pattern's extra latent groups (past the base codes), 1 keeps them; None keeps all."""
-    z_hat = model.quantize(model.encoder(x))  # (B, 39 G, d)
-    if extra_kept is not None:
-        extra = extra_group_mask(model.cfg)  # (39 G, 1)
-        z_hat = z_hat * (1.0 - extra * (1.0 - extra_kept[:, None, None]))  # (B, 39 G, d)
-    return model.decoder(z_hat)
-
-
 @torch.no_grad()
 def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig, base_codes_only: bool = False) -> dict[str, float]:
     """Mean losses over a split, plus the mean edge-vector error in cm on real edges. `scales`: the losses' cm
@@ -153,7 +143,7 @@ def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig, 
     vector_err, n_edges = 0.0, 0
     for start in range(0, len(split.ids), cfg.batch_size):
         x = split.features[start : start + cfg.batch_size]
-        pred = reconstruct(model, x, torch.zeros(len(x)) if base_codes_only else None)
+        pred, _ = model(x, torch.zeros(len(x)) if base_codes_only else None)
         losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], weights=cfg.loss_weights, **scales)
         for key, value in losses.items():
             totals[key] = totals.get(key, 0.0) + float(value) * len(x)
@@ -303,7 +293,7 @@ def train(cfg: TrainConfig) -> dict:
         kept = None
         if cfg.extra_group_dropout > 0:
             kept = (torch.rand(len(x), generator=generator) >= cfg.extra_group_dropout).float()  # (B,)
-        pred = reconstruct(model, x, kept)
+        pred, _ = model(x, kept)
         losses = autoencoder_losses(pred, x, pairs, weights=cfg.loss_weights, **scales)
         optimizer.zero_grad(set_to_none=True)
         losses["loss"].backward()
