@@ -257,8 +257,10 @@ def train(cfg: TrainConfig) -> dict:
     trained = [p for p in model.parameters() if p.requires_grad]
     # Weight decay would shrink the frozen rows, which get no gradient: their parameters are not decayed.
     decayed = [p for p in trained if not any(p is q for q in frozen_rows)]
-    optimizer = torch.optim.AdamW([{"params": decayed}, {"params": frozen_rows, "weight_decay": 0.0}],
-                                  lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    # One group unless rows are frozen: the optimizer state of a checkpoint written before holds one group, and
+    # resuming it into two would fail.
+    groups = [{"params": decayed}] + ([{"params": frozen_rows, "weight_decay": 0.0}] if frozen_rows else [])
+    optimizer = torch.optim.AdamW(groups, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
     step, history, elapsed_before = 0, [], 0.0
     if resume:
         model.load_state_dict(resume["model"])
