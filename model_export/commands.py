@@ -65,6 +65,14 @@ def cmd_dataset_reader(args) -> int:
     return 0
 
 
+def cmd_dataset_drawn(args) -> int:
+    from model_export.diffusion.drawn_codes import build_drawn_codes
+
+    conditions = tuple(c.strip() for c in args.conditions.split(",") if c.strip())
+    build_drawn_codes(args.src, args.out, conditions, seed=args.seed, limit=args.limit, model_dir=args.model_dir)
+    return 0
+
+
 def cmd_evaluate_generate(args) -> int:
     from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics, record_generation_metrics
     from service.inference.pipeline import PatternGenerator
@@ -300,6 +308,14 @@ def register(commands) -> None:
     r.add_argument("--clean", type=int, default=0, help="more drawings per sample in clean line art, every seam drawn (the slot reader)")
     r.add_argument("--back", action="store_true", help="also draw each garment's back in the same style (the two-view slot reader)")
     r.set_defaults(run=cmd_dataset_reader)
+    d = sub.add_parser("drawn", help="the installed generator's draws of the training samples beside their patterns (a decoder for drawn codes)")
+    d.add_argument("--src", required=True)
+    d.add_argument("--out", required=True, help="an .npz file; a rerun continues it")
+    d.add_argument("--conditions", default="text,sketch,body", help="comma-separated subset of text,sketch,body")
+    d.add_argument("--seed", type=int, default=0, help="the noise seed of every draw")
+    d.add_argument("--limit", type=int, default=0)
+    d.add_argument("--model-dir", default=None)
+    d.set_defaults(run=cmd_dataset_drawn)
 
     from model_export.engine.sample import DEFAULT_SPACE
     from model_export.engine.variants import VARIANTS

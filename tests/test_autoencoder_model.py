@@ -166,6 +166,56 @@ def test_training_with_the_vertex_and_placement_losses_weighted_records_them(tmp
         assert any(term in row for row in history if row.get("split") == "val")
 
 
+def test_moved_codes_stay_on_the_grid_move_by_whole_levels_and_pass_the_gradient_straight():
+    from model_export.ae.model import move_codes
+
+    z_hat = torch.tensor([[[-1.0, -0.5, 0.0, 0.5, 1.0, 0.0]]], requires_grad=True)  # (1, 1, 6) levels -2..2
+    moves = torch.tensor([[[1.0, -1.0, 2.0, 2.0, 1.0, 0.0]]])
+    moved = move_codes(z_hat, 2, moves)
+    # -2+1, -1-1, 0+2, 1+2 past the bound goes the other way (1-2), 2+1 goes the other way (2-1), 0 stays
+    assert moved.detach().tolist() == [[[-0.5, -1.0, 1.0, -0.5, 0.5, 0.0]]]
+    moved.sum().backward()
+    assert z_hat.grad.tolist() == [[[1.0] * 6]]
+
+
+def test_code_moves_touch_only_filled_slots_at_their_chances():
+    from model_export.ae.train import code_moves
+    from service.pattern.representation import NUM_SLOTS
+
+    cfg = AE_Tiny()
+    x, _, _ = _skirt_batch()  # (B, 1443, 29) standardized
+    filled = (x[..., rep.EDGE_MASK] > 0).reshape(len(x), NUM_SLOTS, -1).any(-1).repeat_interleave(cfg.groups, 1)  # (B, 39 G)
+    generator = torch.Generator().manual_seed(0)
+    moves = code_moves(x.repeat(400, 1, 1), cfg, [0.3, 0.1], torch.ones(400 * len(x)), generator)  # (400 B, 39 G, d)
+    filled = filled.repeat(400, 1)
+    assert moves.shape == (400 * len(x), NUM_SLOTS * cfg.groups, cfg.latent_dim)
+    assert (moves[~filled] == 0).all()  # empty slots keep their codes
+    on = moves[filled].abs()
+    assert set(on.unique().tolist()) == {0.0, 1.0, 2.0}
+    assert abs(float((on == 1).float().mean()) - 0.3) < 0.03 and abs(float((on == 2).float().mean()) - 0.1) < 0.02
+    assert (code_moves(x, cfg, [0.3, 0.1], torch.zeros(len(x)), generator) == 0).all()  # scale 0: the encoder's codes
+
+
+def test_training_with_code_noise_validates_the_moved_codes_too(tmp_path):
+    _write_samples(tmp_path / "data", 8)
+    summary = train(_tiny_config(tmp_path, tmp_path / "data", 2, code_noise=[0.2, 0.05], code_noise_share=0.5))
+    assert np.isfinite(summary["moved_edge_vector_cm"]) and np.isfinite(summary["edge_vector_cm"])
+    history = torch.load(tmp_path / "run" / "ckpt.pt", weights_only=False)["history"]
+    assert all("moved_edge_vector_cm" in h for h in history if h["split"] == "val")
+
+
+def test_training_on_drawn_codes_decodes_them_and_validates_the_held_out_ones(tmp_path):
+    from model_export.ae.train import DRAWN_HELD_OUT
+    from model_export.data import is_validation_id
+
+    _write_samples(tmp_path / "data", 8)
+    drawn_file, _ = _drawn_codes_file(tmp_path / "drawn.npz")
+    ids = [str(i) for i in np.load(drawn_file)["ids"]]
+    assert 0 < sum(is_validation_id(i, DRAWN_HELD_OUT) for i in ids) < len(ids)  # some pairs held out, most trained on
+    summary = train(_tiny_config(tmp_path, tmp_path / "data", 2, drawn_codes=[str(drawn_file)], drawn_share=0.5))
+    assert np.isfinite(summary["drawn_edge_vector_cm"]) and np.isfinite(summary["loss"])
+
+
 def test_patterns_beyond_the_standardized_range_are_left_out_with_their_pairs():
     x, pairs, _ = _skirt_batch()
     wide = x.clone()
@@ -346,6 +396,18 @@ def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(
     export_onnx(PatternAutoEncoder(AE_Tiny()).eval(), other)
     with pytest.raises(ValueError, match="not the frozen encoder"):
         export_autoencoder(tmp_path / "fine" / "run" / "ckpt.pt", other)
+
+
+def _drawn_codes_file(path, count=40):
+    """A drawn-codes file of the skirt: random codes of the tiny latent beside the skirt's features."""
+    from model_export.data import is_validation_id
+
+    features = rep.encode_pattern(parse_specification(make_skirt_document())).edge_features.astype(np.float32)
+    ids = [f"drawn{k}" for k in range(count) if not is_validation_id(f"drawn{k}")]
+    cfg = AE_Tiny()
+    codes = np.random.default_rng(0).integers(-cfg.levels, cfg.levels + 1, (len(ids), cfg.latent_tokens, cfg.latent_dim))
+    np.savez(path, codes=codes.astype(np.int8), features=np.repeat(features[None], len(ids), 0), ids=np.array(ids))
+    return path, codes / cfg.levels
 
 
 def test_an_encoder_refit_keeps_the_decoder_files_its_latent_space_and_empty_slot_codes(tmp_path):

@@ -224,3 +224,22 @@ def test_the_fusion_pretrained_on_sketch_to_latent_resumes_and_seeds_step_two_wi
         build_model(TrainConfig(**{**step2.__dict__, "model_overrides": {"fusion_depth": 2, "residual_projection": True}}), slot_values=48)
     with pytest.raises(ValueError, match="takes only"):
         pretrain_fusion(FusionPretrainConfig(**{**pre.__dict__, "model_overrides": {"width": 64}}))
+
+
+@needs_shared_data
+def test_drawn_codes_pair_the_installed_generators_draws_of_training_samples_with_their_patterns_and_resume(tmp_path):
+    from model_export.data import is_validation_id
+    from model_export.diffusion.drawn_codes import build_drawn_codes
+    from service.inference.autoencoder import PatternAutoEncoderRuntime
+
+    out = tmp_path / "drawn.npz"
+    summary = build_drawn_codes(str(GARMENTCODEDATA), str(out), ("text", "body"), limit=3)
+    assert summary["drawn"] == 3 and summary["pairs"] + summary["other_panel_set"] + summary["skipped"] == 3
+    pairs = np.load(out)
+    autoencoder = PatternAutoEncoderRuntime()
+    assert pairs["codes"].shape[1:] == autoencoder.latent_shape and pairs["codes"].dtype == np.int8
+    assert np.abs(pairs["codes"]).max() <= autoencoder.levels
+    assert len(pairs["visited"]) == 3 and not any(is_validation_id(str(i)) for i in pairs["visited"])  # training split only
+    assert pairs["features"].shape[0] == len(pairs["ids"]) == summary["pairs"]
+    again = build_drawn_codes(str(GARMENTCODEDATA), str(out), ("text", "body"), limit=3)  # a rerun continues: nothing new
+    assert again["drawn"] == 0 and again["pairs"] == summary["pairs"]

@@ -262,14 +262,28 @@ class PatternAutoEncoder(nn.Module):
     def quantize(self, z: torch.Tensor) -> torch.Tensor:
         return fsq(z, self.cfg.levels)
 
-    def forward(self, features: torch.Tensor, extra_kept: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward(self, features: torch.Tensor, extra_kept: torch.Tensor | None = None,
+                code_moves: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """`extra_kept` (B,) float, for a grown latent: 0 zeroes that pattern's extra groups (past its base codes)
-        before decoding, 1 keeps them; None keeps all."""
+        before decoding, 1 keeps them; None keeps all. `code_moves` (B, 39 G, d): signed levels by which the codes are
+        moved before decoding (`move_codes`), so that the decoder learns the codes a denoiser draws, which miss the
+        encoder's by a level or more; the returned codes are the encoder's."""
         z_hat = self.quantize(self.encoder(features))  # (B, 39 G, d)
         if extra_kept is not None:
             extra = extra_group_mask(self.cfg)  # (39 G, 1)
             z_hat = z_hat * (1.0 - extra * (1.0 - extra_kept[:, None, None]))  # (B, 39 G, d)
-        return self.decoder(z_hat), z_hat  # (B, 1443, 29), (B, 39 G, d)
+        decoded_codes = z_hat if code_moves is None else move_codes(z_hat, self.cfg.levels, code_moves)
+        return self.decoder(decoded_codes), z_hat  # (B, 1443, 29), (B, 39 G, d)
+
+
+def move_codes(z_hat: torch.Tensor, levels: int, moves: torch.Tensor) -> torch.Tensor:
+    """Codes (B, T, d) on the grid {-1, ..., 1} moved by `moves` (B, T, d) signed whole levels, staying on the grid: a
+    move past a bound goes the other way instead (then stops at the bound). The gradient passes straight through to
+    z_hat, as FSQ's rounding does."""
+    level = torch.round(z_hat.detach() * levels)  # (B, T, d) in -n..n
+    moved = level + moves
+    moved = torch.where(moved.abs() > levels, level - moves, moved).clamp(-levels, levels)  # (B, T, d)
+    return z_hat + (moved / levels - z_hat).detach()
 
 
 #################################################################################

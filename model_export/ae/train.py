@@ -26,8 +26,9 @@ from tqdm import tqdm
 
 from model_export.ae.losses import autoencoder_losses
 from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, grow_decoder, grow_latent
-from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, split_samples
+from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, is_validation_id, split_samples
 from service.pattern import representation as rep
+from service.pattern.representation import NUM_SLOTS
 from service.pattern.standardization import FeatureStatistics, compute_statistics, standardize
 
 
@@ -70,6 +71,19 @@ class TrainConfig:
     # > 0: leave out the patterns with a standardized feature beyond this magnitude (`within_range`). Random engine
     # designs include panels metres wide, whose squared errors would outweigh the rest of a batch.
     max_standardized_value: float = 0.0
+    # The chances that a code value of a filled slot is moved 1, 2, 3, 4 levels before decoding (`code_moves`): the
+    # misses of the installed generator's first draws against the encoder's codes of 60 training patterns, with a
+    # prompt, a sketch and the body, were 15%, 5.3%, 2.6% and 2.1% of the values (docs/results.md, session 33).
+    # Empty: the codes are decoded as the encoder gives them.
+    code_noise: list[float] = field(default_factory=list)
+    # The share of training patterns whose codes are moved; each such pattern's chances are `code_noise` times a
+    # scale drawn uniformly from [0, 2], so the decoder sees codes from exact to twice a denoiser's misses.
+    code_noise_share: float = 0.0
+    # Files of codes a generator drew beside the patterns they were drawn for (`sewingldm dataset drawn`): the
+    # decoder also learns to decode those codes into those patterns, `drawn_share` of every batch. Pairs of samples
+    # with `is_validation_id(id, DRAWN_HELD_OUT)` (a ninth of the training split) are held out to validate on.
+    drawn_codes: list[str] = field(default_factory=list)
+    drawn_share: float = 0.5
 
     @classmethod
     def from_file(cls, path: str | Path) -> "TrainConfig":
@@ -108,6 +122,39 @@ def prepare_split(raw: np.ndarray, ids: list[str], stats: FeatureStatistics) -> 
     return PreparedSplit(ids, torch.from_numpy(features), torch.from_numpy(pairs))
 
 
+@dataclass
+class DrawnSplit(PreparedSplit):
+    """Drawn pairs as model inputs: the drawn codes (N, T, d) in [-1, 1] beside their patterns' standardized
+    features and stitch pairs."""
+
+    codes: torch.Tensor = None
+
+
+DRAWN_HELD_OUT = 0.2  # ids below it are held out of the drawn pairs; those below 0.1 are not drawn at all
+
+
+def load_drawn_pairs(paths: list[str], stats: FeatureStatistics, levels: int) -> tuple[DrawnSplit, DrawnSplit]:
+    """(training, held-out) drawn pairs of the `sewingldm dataset drawn` files, standardized with `stats`."""
+    files = [np.load(path) for path in paths]
+    codes = np.concatenate([f["codes"] for f in files]).astype(np.float32) / levels  # (N, T, d)
+    raw = np.concatenate([f["features"] for f in files])  # (N, R, 29)
+    ids = [str(i) for f in files for i in f["ids"]]
+    held = np.array([is_validation_id(i, DRAWN_HELD_OUT) for i in ids], dtype=bool)
+
+    def split(rows: np.ndarray) -> DrawnSplit:
+        prepared = prepare_split(raw[rows], [ids[k] for k in rows], stats)
+        return DrawnSplit(prepared.ids, prepared.features, prepared.pairs, torch.from_numpy(codes[rows]))
+
+    return split(np.flatnonzero(~held)), split(np.flatnonzero(held))
+
+
+def _padded_pairs(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Two batches of stitch pairs (B, P, 2), -1 padded, as one (B + B', max P, 2)."""
+    width = max(a.shape[1], b.shape[1])
+    pad = lambda t: torch.cat([t, torch.full((len(t), width - t.shape[1], 2), -1, dtype=t.dtype)], 1)  # noqa: E731
+    return torch.cat([pad(a), pad(b)])
+
+
 def within_range(split: PreparedSplit, limit: float) -> tuple[PreparedSplit, list[str]]:
     """The split without its patterns whose standardized features exceed `limit` in magnitude, and the ids left out.
     Inactive columns and padding standardize to 0 and binary flags to +-1, so only real values can exceed it."""
@@ -134,16 +181,38 @@ def loss_scales(stats: FeatureStatistics) -> dict[str, torch.Tensor]:
             "translation_std": as_tensor(stats.std[rep.TRANSLATION])}
 
 
+def code_moves(features: torch.Tensor, model_cfg: AutoEncoderConfig, chances: list[float], scales: torch.Tensor,
+               generator: torch.Generator) -> torch.Tensor:
+    """Signed level moves (B, 39 G, d) for the codes of standardized patterns (B, 1443, 29): in each filled slot a
+    value moves k levels (k = 1..len(chances)) with chance chances[k - 1] * scales[b], up or down alike; empty slots
+    keep their codes, so the decoder still reads a slot's presence as trained."""
+    b, t, d = len(features), NUM_SLOTS * model_cfg.groups, model_cfg.latent_dim
+    filled = (features[..., rep.EDGE_MASK] > 0).reshape(b, NUM_SLOTS, -1).any(-1)  # (B, 39)
+    filled = filled.repeat_interleave(model_cfg.groups, dim=1)[..., None]  # (B, 39 G, 1)
+    p = torch.tensor(chances, dtype=torch.float32)[None, :] * scales[:, None]  # (B, K)
+    p = torch.cat([(1.0 - p.sum(1, keepdim=True)).clamp(min=0.0), p], dim=1)  # (B, K + 1): stay, move 1..K
+    distance = torch.multinomial(p, t * d, replacement=True, generator=generator).reshape(b, t, d)  # (B, T, d)
+    sign = torch.randint(0, 2, (b, t, d), generator=generator) * 2 - 1  # (B, T, d)
+    return (distance * sign * filled).float()
+
+
 @torch.no_grad()
-def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig, base_codes_only: bool = False) -> dict[str, float]:
+def evaluate_split(model, split: PreparedSplit, scales: dict, cfg: TrainConfig, base_codes_only: bool = False,
+                   moved: bool = False) -> dict[str, float]:
     """Mean losses over a split, plus the mean edge-vector error in cm on real edges. `scales`: the losses' cm
-    statistics (`loss_scales`). `base_codes_only`: decode each pattern's base codes alone, its extra groups zeroed."""
+    statistics (`loss_scales`). `base_codes_only`: decode each pattern's base codes alone, its extra groups zeroed.
+    `moved`: decode codes moved by `cfg.code_noise` at scale 1 (the same moves at every evaluation)."""
     model.eval()
     totals: dict[str, float] = {}
     vector_err, n_edges = 0.0, 0
+    generator = torch.Generator().manual_seed(1234)
     for start in range(0, len(split.ids), cfg.batch_size):
         x = split.features[start : start + cfg.batch_size]
-        pred, _ = model(x, torch.zeros(len(x)) if base_codes_only else None)
+        moves = code_moves(x, model.cfg, cfg.code_noise, torch.ones(len(x)), generator) if moved else None
+        if isinstance(split, DrawnSplit):  # the drawn codes, decoded
+            pred = model.decoder(split.codes[start : start + cfg.batch_size])
+        else:
+            pred, _ = model(x, torch.zeros(len(x)) if base_codes_only else None, moves)
         losses = autoencoder_losses(pred, x, split.pairs[start : start + cfg.batch_size], weights=cfg.loss_weights, **scales)
         for key, value in losses.items():
             totals[key] = totals.get(key, 0.0) + float(value) * len(x)
@@ -175,8 +244,14 @@ def plot_history(history: list[dict], path: str | Path) -> None:
         axes[1].plot([h["step"] for h in val], [h[key] for h in val], marker="o", label=f"val {key}")
     axes[1].set_yscale("log"); axes[1].set_xlabel("step"); axes[1].legend(fontsize=7); axes[1].set_title("validation losses")
     axes[2].plot([h["step"] for h in val], [h["edge_vector_cm"] for h in val], marker="o", label="whole latent")
-    if val and all("base_edge_vector_cm" in h for h in val):  # a grown latent: its base codes alone as well
-        axes[2].plot([h["step"] for h in val], [h["base_edge_vector_cm"] for h in val], marker="o", label="base codes alone")
+    # a grown latent: its base codes alone as well; code_noise: codes missed as a denoiser misses them; drawn_codes:
+    # the held-out codes a generator drew
+    extra_curves = {"base_edge_vector_cm": "base codes alone", "moved_edge_vector_cm": "codes moved as code_noise",
+                    "drawn_edge_vector_cm": "held-out drawn codes"}
+    shown = [key for key in extra_curves if val and all(key in h for h in val)]
+    for key in shown:
+        axes[2].plot([h["step"] for h in val], [h[key] for h in val], marker="o", label=extra_curves[key])
+    if shown:
         axes[2].legend(fontsize=7)
     axes[2].set_yscale("log"); axes[2].set_xlabel("step"); axes[2].set_title("validation edge-vector error (cm)")
     fig.tight_layout()
@@ -231,6 +306,10 @@ def train(cfg: TrainConfig) -> dict:
     else:
         model_cfg = start_model.cfg if start_model is not None else cfg.model_config()
     model = start_model if start_model is not None else PatternAutoEncoder(model_cfg)
+    drawn_train = drawn_val = None
+    if cfg.drawn_codes:
+        drawn_train, drawn_val = load_drawn_pairs(cfg.drawn_codes, stats, model_cfg.levels)
+        print(f"train ae: {len(drawn_train.ids)} drawn pairs to train on, {len(drawn_val.ids)} held out")
     if (cfg.grow_decoder_to or cfg.grow_head_to or cfg.grow_latent_to) and not resume:
         if start_model is None:
             raise ValueError("grow_decoder_to, grow_head_to and grow_latent_to grow an installed auto-encoder: name it "
@@ -279,6 +358,10 @@ def train(cfg: TrainConfig) -> dict:
         val = evaluate_split(model, val_split, scales, cfg)
         if model_cfg.base_groups:  # a grown latent: how far its base codes alone decode
             val["base_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, True)["edge_vector_cm"]
+        if cfg.code_noise:  # how far codes missed as a denoiser misses them decode
+            val["moved_edge_vector_cm"] = evaluate_split(model, val_split, scales, cfg, moved=True)["edge_vector_cm"]
+        if drawn_val is not None and drawn_val.ids:  # how far held-out drawn codes decode from their patterns
+            val["drawn_edge_vector_cm"] = evaluate_split(model, drawn_val, scales, cfg)["edge_vector_cm"]
         return val
 
     started = time.time()
@@ -295,7 +378,19 @@ def train(cfg: TrainConfig) -> dict:
         kept = None
         if cfg.extra_group_dropout > 0:
             kept = (torch.rand(len(x), generator=generator) >= cfg.extra_group_dropout).float()  # (B,)
-        pred, _ = model(x, kept)
+        moves = None
+        if cfg.code_noise and cfg.code_noise_share > 0:
+            noisy = (torch.rand(len(x), generator=generator) < cfg.code_noise_share).float()  # (B,)
+            moves = code_moves(x, model_cfg, cfg.code_noise, noisy * 2.0 * torch.rand(len(x), generator=generator), generator)
+        if drawn_train is not None:  # the last drawn_share of the batch: drawn codes and their patterns
+            drawn = torch.randint(len(drawn_train.ids), (int(round(cfg.drawn_share * len(x))),), generator=generator)
+            clean = len(x) - len(drawn)
+            pred, _ = model(x[:clean], None if kept is None else kept[:clean], None if moves is None else moves[:clean])
+            pred = torch.cat([pred, model.decoder(drawn_train.codes[drawn])])  # (B, 1443, 29)
+            x = torch.cat([x[:clean], drawn_train.features[drawn]])
+            pairs = _padded_pairs(pairs[:clean], drawn_train.pairs[drawn])
+        else:
+            pred, _ = model(x, kept, moves)
         losses = autoencoder_losses(pred, x, pairs, weights=cfg.loss_weights, **scales)
         optimizer.zero_grad(set_to_none=True)
         losses["loss"].backward()
