@@ -9,7 +9,7 @@ scored as if it were the generated pattern (the Table-2 metrics of `Reconstructi
 - prompt, random: a random training design that agrees with every attribute the prompt states (`asked_attributes`)
   — what a perfect sampler of p(pattern | prompt's attributes) would score on average;
 - drawing: the training design whose drawings are nearest the request's (mean squared difference of the two views,
-  box-blurred and pooled to 32 x 32) — a reader of the drawing that can only recall;
+  each average-pooled to 32 x 32) — a reader of the drawing that can only recall;
 - prompt + drawing: of the designs that agree with the prompt, the one whose drawings are nearest;
 - oracle: of the designs with the pattern's own panels and edge counts, the one of least Panel L2 against it (picked
   by the ground truth: how near the training set comes at all, what a generator that only recalls could reach).
@@ -54,6 +54,7 @@ def edge_layout(spec) -> frozenset:
 
 
 def alone(truth, pattern) -> ReconstructionScores:
+    """The Table-2 scores of one pattern against one ground truth."""
     scores = ReconstructionScores()
     scores.add(truth, pattern, True)
     return scores
@@ -100,7 +101,8 @@ def main() -> int:
             "drawing": int(np.argmin(distance)),
             "prompt + drawing": int(np.argmin(np.where(agreeing, distance, np.inf))),
         }
-        same = [k for k, layout in enumerate(layouts) if layout == edge_layout(truth)]
+        truth_layout = edge_layout(truth)
+        same = [k for k, layout in enumerate(layouts) if layout == truth_layout]
         if same:
             picks["oracle"] = min(same, key=lambda k: alone(truth, patterns[k]).summary()["panel_l2_cm"])
         else:

@@ -9,7 +9,8 @@ pairs drawn for training samples show the misses it makes on patterns it never s
 
 Only samples of the training split are drawn (`split_samples`, the split the generator's evaluation holds out), and
 only draws whose panel set is the sample's: the pairs teach geometry, not which panels a garment has. The file is
-written every `SAVE_EVERY` samples and a rerun continues where it stopped.
+written every `SAVE_EVERY` samples and a rerun continues where it stopped; a file holds one set of conditions and one
+seed (a rerun with others would skip the samples already visited), so each gets its own.
 """
 
 from __future__ import annotations
@@ -67,8 +68,8 @@ def build_drawn_codes(src: str, out: str, conditions: tuple[str, ...], seed: int
             continue
         latent = generator.sample_latents(generator.condition_feeds(request), request, [0], [0],
                                           attempt_guidance(request.guidance, 0), generator.empty_slots(request))[0]
-        drawn = autoencoder.decode_latent(latent)
-        if not np.array_equal(occupied_slots(drawn.specification.pattern.panels), occupied_slots(spec.pattern.panels)):
+        drawn = autoencoder.decode_latent(latent).specification  # None where nothing could be decoded
+        if drawn is None or not np.array_equal(occupied_slots(drawn.pattern.panels), occupied_slots(spec.pattern.panels)):
             other_set += 1
             continue
         rows["codes"].append(np.round(latent * autoencoder.levels).astype(np.int8))
