@@ -204,12 +204,24 @@ def test_training_with_code_noise_validates_the_moved_codes_too(tmp_path):
     assert all("moved_edge_vector_cm" in h for h in history if h["split"] == "val")
 
 
+def _drawn_codes_file(path, count=40):
+    """A drawn-codes file of the skirt: random codes of the tiny latent beside the skirt's features."""
+    from model_export.data import is_validation_id
+
+    features = rep.encode_pattern(parse_specification(make_skirt_document())).edge_features.astype(np.float32)
+    ids = [f"drawn{k}" for k in range(count) if not is_validation_id(f"drawn{k}")]
+    cfg = AE_Tiny()
+    codes = np.random.default_rng(0).integers(-cfg.levels, cfg.levels + 1, (len(ids), cfg.latent_tokens, cfg.latent_dim))
+    np.savez(path, codes=codes.astype(np.int8), features=np.repeat(features[None], len(ids), 0), ids=np.array(ids))
+    return path
+
+
 def test_training_on_drawn_codes_decodes_them_and_validates_the_held_out_ones(tmp_path):
     from model_export.ae.train import DRAWN_HELD_OUT
     from model_export.data import is_validation_id
 
     _write_samples(tmp_path / "data", 8)
-    drawn_file, _ = _drawn_codes_file(tmp_path / "drawn.npz")
+    drawn_file = _drawn_codes_file(tmp_path / "drawn.npz")
     ids = [str(i) for i in np.load(drawn_file)["ids"]]
     assert 0 < sum(is_validation_id(i, DRAWN_HELD_OUT) for i in ids) < len(ids)  # some pairs held out, most trained on
     summary = train(_tiny_config(tmp_path, tmp_path / "data", 2, drawn_codes=[str(drawn_file)], drawn_share=0.5))
@@ -396,18 +408,6 @@ def test_a_decoder_fine_tune_starts_from_the_installed_onnx_and_keeps_the_codes(
     export_onnx(PatternAutoEncoder(AE_Tiny()).eval(), other)
     with pytest.raises(ValueError, match="not the frozen encoder"):
         export_autoencoder(tmp_path / "fine" / "run" / "ckpt.pt", other)
-
-
-def _drawn_codes_file(path, count=40):
-    """A drawn-codes file of the skirt: random codes of the tiny latent beside the skirt's features."""
-    from model_export.data import is_validation_id
-
-    features = rep.encode_pattern(parse_specification(make_skirt_document())).edge_features.astype(np.float32)
-    ids = [f"drawn{k}" for k in range(count) if not is_validation_id(f"drawn{k}")]
-    cfg = AE_Tiny()
-    codes = np.random.default_rng(0).integers(-cfg.levels, cfg.levels + 1, (len(ids), cfg.latent_tokens, cfg.latent_dim))
-    np.savez(path, codes=codes.astype(np.int8), features=np.repeat(features[None], len(ids), 0), ids=np.array(ids))
-    return path, codes / cfg.levels
 
 
 def test_an_encoder_refit_keeps_the_decoder_files_its_latent_space_and_empty_slot_codes(tmp_path):

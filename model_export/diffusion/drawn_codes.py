@@ -50,8 +50,7 @@ def build_drawn_codes(src: str, out: str, conditions: tuple[str, ...], seed: int
     rows: dict[str, list] = {"codes": [], "features": [], "ids": [], "seeds": [], "conditions": [], "visited": []}
     if path.exists():  # a rerun continues
         done = np.load(path)
-        rows = {"codes": list(done["codes"]), "features": list(done["features"]), "ids": list(done["ids"]),
-                "seeds": list(done["seeds"]), "conditions": list(done["conditions"]), "visited": list(done["visited"])}
+        rows = {key: list(done[key]) for key in rows}
     visited = set(rows["visited"])
     started, other_set, skipped = time.time(), 0, 0
     todo = [s for s in samples if s.sample_id not in visited]
