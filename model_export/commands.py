@@ -182,6 +182,7 @@ def cmd_evaluate(args) -> int:
     from model_export.ae.export import write_metrics
     from service.inference.autoencoder import PatternAutoEncoderRuntime
 
+    from service.cli import search_options
     from service.inference.code_search import OFFLINE_SEARCH_STEPS
     from service.inference.models import ModelUnavailable
 
@@ -189,13 +190,16 @@ def cmd_evaluate(args) -> int:
     runtime = PatternAutoEncoderRuntime(args.model_dir)
     steps = OFFLINE_SEARCH_STEPS if args.search_steps is None else args.search_steps
     try:
-        runtime.check_search(steps)
+        runtime.check_search(steps, args.rounding_steps)
     except (ValueError, ModelUnavailable) as error:
-        print(f"--search-steps {steps}: {error}", file=sys.stderr)
+        print(f"{search_options(steps, args.rounding_steps)}: {error}", file=sys.stderr)
         return 2
-    result = evaluate_autoencoder(runtime, samples, search_steps=steps)
+    result = evaluate_autoencoder(runtime, samples, search_steps=steps, rounding_steps=args.rounding_steps)
     result["metrics"]["search_steps"] = float(steps)
-    print(f"evaluate ae ({args.split} of {args.data}, {steps} search steps): " + format_metrics(result["metrics"]))
+    rounded = f", {args.rounding_steps} rounding steps" if args.rounding_steps else ""
+    if args.rounding_steps:
+        result["metrics"]["rounding_steps"] = float(args.rounding_steps)
+    print(f"evaluate ae ({args.split} of {args.data}, {steps} search steps{rounded}): " + format_metrics(result["metrics"]))
     if result["failures"]:
         print(f"failed: {', '.join(result['failures'][:20])}{' ...' if len(result['failures']) > 20 else ''}")
     if args.json:
@@ -203,6 +207,7 @@ def cmd_evaluate(args) -> int:
             json.dump(result, handle, indent=2)
     if args.update_manifest:  # the default search's figures are the entry's `metrics`, any other's beside them
         key = "metrics" if steps == OFFLINE_SEARCH_STEPS else f"metrics_search_steps_{steps}"
+        key += f"_rounding_steps_{args.rounding_steps}" if args.rounding_steps else ""
         write_metrics(args.model_dir, {**result["metrics"], "split": args.split, "data": str(args.data)}, key)
     return 0
 
@@ -288,6 +293,8 @@ def register(commands) -> None:
     p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
     p.add_argument("--search-steps", type=int, default=None,
                    help="ae: steps of the code search per pattern, as /encode takes them (default: sewingldm reconstruct's, 50; 0: the encoder's codes)")
+    p.add_argument("--rounding-steps", type=int, default=0,
+                   help="ae: steps of the rounding in stages per pattern, as sewingldm reconstruct takes them (0: none)")
     p.add_argument("--no-grade", action="store_true", help="generate: the draws not graded to the sample's body (the rest as served)")
     p.set_defaults(run=cmd_evaluate)
 

@@ -97,9 +97,9 @@ def cmd_reconstruct(args) -> int:
         print(f"cannot load the auto-encoder: {error}", file=sys.stderr)
         return 2
     try:
-        runtime.check_search(args.search_steps)
+        runtime.check_search(args.search_steps, args.rounding_steps)
     except (ValueError, ModelUnavailable) as error:
-        print(f"--search-steps {args.search_steps}: {error}", file=sys.stderr)
+        print(f"{search_options(args.search_steps, args.rounding_steps)}: {error}", file=sys.stderr)
         return 2
     files = specification_files(Path(args.dir))
     out_dir = Path(args.out)
@@ -107,7 +107,7 @@ def cmd_reconstruct(args) -> int:
     written = invalid = failed = 0
     for path in tqdm(files, desc="reconstruct", unit="pattern", disable=not sys.stderr.isatty()):
         try:
-            decoded = runtime.reconstruct(load_specification(path), args.search_steps)
+            decoded = runtime.reconstruct(load_specification(path), args.search_steps, args.rounding_steps)
         except (SpecificationError, RepresentationError) as error:
             failed += 1
             print(f"{path}: cannot encode: {error}", file=sys.stderr)
@@ -120,6 +120,12 @@ def cmd_reconstruct(args) -> int:
         written += 1
     print(f"reconstruct: {len(files)} patterns, {written} written, {invalid} invalid reconstructions, {failed} failed to encode")
     return 0 if written == len(files) else 1
+
+
+def search_options(search_steps: int, rounding_steps: int) -> str:
+    """The code-search options a command was given, as its user wrote them: what an error about them names."""
+    given = [f"--search-steps {search_steps}"] if search_steps or not rounding_steps else []
+    return ", ".join(given + ([f"--rounding-steps {rounding_steps}"] if rounding_steps else []))
 
 
 def cmd_install(args) -> int:
@@ -176,6 +182,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS,
                    help="steps of the code search that improves the encoder's codes of each pattern against the decoder "
                         "(0: the encoder's codes, about 4 ms; each step about 15 ms on 2 cores)")
+    p.add_argument("--rounding-steps", type=int, default=0,
+                   help="steps of the closer, slower search that optimises the codes off the grid and rounds them in stages, "
+                        "its codes kept where they decode closer (0: none; 390, with the 50 search steps: Panel L2 on the "
+                        "validation split 0.705 cm against 0.813; about 10 s a pattern on 2 cores)")
     p.set_defaults(run=cmd_reconstruct)
 
     p = commands.add_parser("install", help="install models from a candidate folder into the served one: their files "

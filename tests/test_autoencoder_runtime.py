@@ -95,6 +95,25 @@ def test_the_empty_slot_export_writes_the_mode_of_the_empty_slots_codes_into_the
 def test_reconstruct_refuses_a_negative_search_naming_the_option(tmp_path, capsys):
     assert main(["reconstruct", str(tmp_path), "--out", str(tmp_path / "out"), "--search-steps", "-1"]) == 2
     assert "--search-steps -1: search steps must be 0 or more" in capsys.readouterr().err
+    assert main(["reconstruct", str(tmp_path), "--out", str(tmp_path / "out"), "--search-steps", "0", "--rounding-steps", "-5"]) == 2
+    assert "--rounding-steps -5: rounding steps must be 0 or more" in capsys.readouterr().err
+
+
+@needs_shared_data
+def test_the_rounding_in_stages_decodes_real_patterns_as_close_or_closer_than_the_search(runtime):
+    """`encode_and_decode(spec, search, rounding)` keeps the rounding's codes only where they decode closer (by
+    `ReconstructionScores.rank`), so a pattern never comes back further from itself than with the search alone."""
+    from service.pattern.metrics import ReconstructionScores
+
+    for folder in sorted(GARMENTCODEDATA.iterdir())[:2]:
+        spec = load_specification(folder / f"{folder.name}_specification.json")
+        ranks = []
+        for rounding in (0, 60):
+            _, decoded = runtime.encode_and_decode(spec, 10, rounding)
+            scores = ReconstructionScores()
+            scores.add(spec, decoded.specification, decoded.valid)
+            ranks.append(scores.rank())
+        assert ranks[1] >= ranks[0]
 
 
 @needs_shared_data

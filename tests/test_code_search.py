@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from service.inference.code_search import quantize, search_codes
+from service.inference.code_search import CodeDescent, quantize, round_in_stages, search_codes
 
 LEVELS = 2
 
@@ -75,3 +75,42 @@ def test_the_codes_kept_along_the_way_are_the_best_of_a_shorter_search():
         np.testing.assert_array_equal(kept, shorter)
         assert shorter_losses == losses[: k + 1]
     assert quadratic_towards(goal)(codes)[1] <= quadratic_towards(goal)(after_20)[1] <= quadratic_towards(goal)(after_5)[1]
+
+
+def test_rounding_in_stages_lands_on_the_best_codes_and_on_the_grid():
+    rng = np.random.default_rng(3)
+    goal = quantize(rng.standard_normal((12, 6)) * 2, LEVELS)
+    start = np.clip(goal + rng.choice([-0.5, 0.5], goal.shape), -1, 1) * 0.9
+    codes = round_in_stages(quadratic_towards(goal), start, LEVELS, steps=390)
+    np.testing.assert_array_equal(codes, goal)
+    assert codes.dtype == np.float32 and set(np.unique(codes)) <= {-1.0, -0.5, 0.0, 0.5, 1.0}
+    np.testing.assert_array_equal(round_in_stages(quadratic_towards(goal), start, LEVELS, steps=390), codes)  # deterministic
+
+
+def test_rounding_in_stages_lets_free_values_make_up_for_the_rounded_ones():
+    """A loss over pairs of values that must sum to 0.6. Off the grid each value goes to 0.3, which alone rounds to 0.5:
+    sums of 1.0, 0.4 away. Rounded in stages, a value's partner, still free, moves to make up for it and is rounded
+    the other way: sums of 0.5, the nearest the grid of halves holds."""
+    def paired(codes):
+        sums = codes[:, 0] + codes[:, 1]  # (T,)
+        grad = np.zeros_like(codes)
+        grad[:, 0] = grad[:, 1] = 2 * (sums - 0.6)
+        return grad, float(((sums - 0.6) ** 2).sum())
+
+    start = np.zeros((8, 2))
+    free = CodeDescent(paired, start)
+    free.steps(300)
+    assert np.allclose(quantize(np.arctanh(free.codes), LEVELS).sum(axis=1), 1.0)  # rounding all at once
+    codes = round_in_stages(paired, start, LEVELS, steps=300)
+    np.testing.assert_allclose(codes.sum(axis=1), 0.5)
+
+
+def test_the_descent_leaves_frozen_values_and_rounds_the_nearest_first():
+    goal = np.full((2, 5), 0.9)
+    descent = CodeDescent(quadratic_towards(goal), np.array([[0.1, 0.26, 0.49, 0.7, -0.95]] * 2))
+    descent.round_nearest(0.4, LEVELS)  # 4 of the 10 values: the two nearest the grid in each row (0.49 -> 0.5, -0.95 -> -1)
+    np.testing.assert_array_equal(descent.codes[:, [2, 4]], [[0.5, -1.0]] * 2)
+    assert descent.frozen.sum() == 4
+    descent.steps(200)
+    np.testing.assert_array_equal(descent.codes[:, [2, 4]], [[0.5, -1.0]] * 2)
+    np.testing.assert_allclose(descent.codes[:, [0, 1, 3]], 0.9, atol=1e-3)

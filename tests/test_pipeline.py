@@ -536,3 +536,20 @@ def test_a_draw_whose_panel_set_no_garment_has_is_redrawn(generators, monkeypatc
     attempts_bare = counted_draws(bare, monkeypatch)
     bare.generate(request)
     assert attempts_bare == [0]  # the bare model checks no request: the denoiser's valid first draw is kept
+
+
+def test_given_noise_is_what_the_sampler_starts_from(generators):
+    """`sample_latents(noise=)` (benchmarks/draw_selection.py draws from other streams): the pipeline's own streams given
+    as noise give its own latents, and other noise other latents."""
+    _, bare = generators
+    request = GenerationRequest(prompt="a pleated skirt", seed=3, steps=3)
+    feeds = bare.condition_feeds(request)
+    own = bare.sample_latents(feeds, request, [0, 1], [0, 0], request.guidance)
+    streams = np.stack([pipeline_module.initial_noise(3, i, 0, bare.denoiser.token_shape) for i in (0, 1)])
+    np.testing.assert_array_equal(bare.sample_latents(feeds, request, [0, 1], [0, 0], request.guidance, noise=streams), own)
+    other = bare.sample_latents(feeds, request, [0, 1], [0, 0], request.guidance, noise=streams[::-1].copy())
+    # The two draws differ in about 1% of their codes (the denoiser's draws of one prompt are alike), while a row's
+    # place in the batch could move at most a value lying on a rounding boundary.
+    apart = (own[0] != own[1]).mean()
+    assert apart > 0.005
+    assert (other[0] != own[1]).mean() < apart / 4 and (other[0] != own[0]).mean() > apart / 2

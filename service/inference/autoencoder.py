@@ -123,18 +123,25 @@ class PatternAutoEncoderRuntime:
         features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
         return self.quantize(self.encode_features(features[None]))[0]
 
-    def encode_and_decode(self, spec: Specification, search_steps: int = 0) -> tuple[np.ndarray, DecodedPattern]:
+    def encode_and_decode(self, spec: Specification, search_steps: int = 0,
+                          rounding_steps: int = 0) -> tuple[np.ndarray, DecodedPattern]:
         """A specification -> its codes (T, d) and their repaired, validated decoding. With `search_steps` > 0 the
         codes are, of the encoder's, the search's best after half its steps and its best after all, those that
         decode closest to `spec` (`closest_codes`). On the validation split, 50 steps: Panel L2 0.907 cm with the
-        three, 0.927 with the encoder's and the search's last best alone (docs/results.md)."""
+        three, 0.927 with the encoder's and the search's last best alone (docs/results.md). With `rounding_steps` > 0
+        the codes that `code_search.round_in_stages` finds in that many steps are a candidate too (`round_codes`)."""
         features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
         bounded = self.encode_features(features[None])[0]
         encoded = self.quantize(bounded)
-        if not search_steps:
+        if not search_steps and not rounding_steps:
             return encoded, self.decode_latent(encoded)
-        searched, (half,) = self.search_codes(features, bounded, search_steps, keep_at=(search_steps // 2,))
-        return self.closest_codes(spec, [encoded, half, searched])
+        candidates = [encoded]
+        if search_steps:
+            searched, (half,) = self.search_codes(features, bounded, search_steps, keep_at=(search_steps // 2,))
+            candidates += [half, searched]
+        if rounding_steps:
+            candidates.append(self.round_codes(features, bounded, rounding_steps))
+        return self.closest_codes(spec, candidates)
 
     def closest_codes(self, spec: Specification, candidates: list[np.ndarray]) -> tuple[np.ndarray, DecodedPattern]:
         """Of several codes (T, d) of one pattern, the codes whose repaired decoding comes closest to `spec`
@@ -151,12 +158,13 @@ class PatternAutoEncoderRuntime:
         best = max(range(len(distinct)), key=lambda k: (ranks[k], -k))
         return distinct[best], decoded[best]
 
-    def check_search(self, steps: int) -> None:
-        """Raise ValueError for a negative step count, ModelUnavailable where a search is asked of an entry
-        without the decoder's gradient: before a request or a command starts its work."""
-        if steps < 0:
-            raise ValueError(f"search steps must be 0 or more, not {steps}")
-        if steps and self.gradient is None:
+    def check_search(self, steps: int, rounding_steps: int = 0) -> None:
+        """Raise ValueError for a negative step count (of the search or of `round_codes`), ModelUnavailable where
+        either is asked of an entry without the decoder's gradient: before a request or a command starts its work."""
+        for name, count in (("search", steps), ("rounding", rounding_steps)):
+            if count < 0:
+                raise ValueError(f"{name} steps must be 0 or more, not {count}")
+        if (steps or rounding_steps) and self.gradient is None:
             raise self._missing_gradient()
 
     def _missing_gradient(self) -> ModelUnavailable:
@@ -170,16 +178,28 @@ class PatternAutoEncoderRuntime:
         after each step of `keep_at`."""
         from . import code_search  # it rounds with this module's quantize_latent, so it imports this module
 
+        codes, _, kept = code_search.search_codes(self.loss_gradient(edge_features), bounded, self.levels, steps, keep_at=keep_at)
+        return codes, kept
+
+    def round_codes(self, edge_features: np.ndarray, bounded: np.ndarray, steps: int) -> np.ndarray:
+        """Raw features (R, 29) of a pattern and the encoder's bounded latent of it (T, d) -> the codes (T, d) that
+        `code_search.round_in_stages` puts on the grid in `steps` steps of the decoder's gradient."""
+        from . import code_search
+
+        return code_search.round_in_stages(self.loss_gradient(edge_features), bounded, self.levels, steps)
+
+    def loss_gradient(self, edge_features: np.ndarray):
+        """The decoder's reconstruction loss of one pattern's raw features (R, 29), as a function of codes (T, d) ->
+        (d loss / d codes (T, d), loss): what the code searches step with."""
         if self.gradient is None:
             raise self._missing_gradient()
         target = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)[None]
 
         def gradient(codes: np.ndarray) -> tuple[np.ndarray, float]:
-            grad, loss = self.gradient.run(None, {"codes": codes[None], "target": target})
+            grad, loss = self.gradient.run(None, {"codes": np.asarray(codes, dtype=np.float32)[None], "target": target})
             return grad[0], float(loss[0])
 
-        codes, _, kept = code_search.search_codes(gradient, bounded, self.levels, steps, keep_at=keep_at)
-        return codes, kept
+        return gradient
 
     def check_latent(self, latent) -> np.ndarray:
         array = np.asarray(latent, dtype=np.float64)
@@ -199,5 +219,5 @@ class PatternAutoEncoderRuntime:
         """Latent (T, d) -> a repaired, validated pattern (or the problems that remain)."""
         return decode_and_validate(self.decode_outputs(self.check_latent(latent)[None])[0])
 
-    def reconstruct(self, spec: Specification, search_steps: int = 0) -> DecodedPattern:
-        return self.encode_and_decode(spec, search_steps)[1]
+    def reconstruct(self, spec: Specification, search_steps: int = 0, rounding_steps: int = 0) -> DecodedPattern:
+        return self.encode_and_decode(spec, search_steps, rounding_steps)[1]

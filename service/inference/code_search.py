@@ -6,6 +6,11 @@ rounding straight (codes = round(n tanh z) / n; d codes / d z taken as d tanh z 
 from its ONNX graph (written by `sewingldm export ae`). Every step's codes are scored on the way (the gradient graph
 returns the loss too), and the best codes seen are kept: the encoder's own codes are the first scored, so a search
 never returns worse codes than the encoder by that loss.
+
+`round_in_stages` is the slower, closer search: the decoder gives a pattern back to about 0.3 cm from codes left off the
+grid (Panel L2 on validation [0:30]: 0.35 cm with auto-encoder 1.3.1, against 1.02 cm for the 50-step search), so it
+first optimises the codes off the grid, then puts them on it a share at a time, the values nearest it first, each stage
+optimising the values still free against those already rounded (docs/results.md, session 34).
 """
 
 from __future__ import annotations
@@ -24,6 +29,12 @@ LEARNING_RATE = 0.05  # on z; a code moves one level after a few steps of a stea
 BETAS = (0.9, 0.999)
 EPSILON = 1e-8
 BOUND = 1.0 - 1e-6  # |tanh z| below 1, so that z = atanh(bounded) is finite
+# round_in_stages: a quarter of its steps off the grid, then this many stages. Validation [0:30], 1.3.1, Panel L2: 390
+# steps in 30 stages 0.779 cm, against 1.023 for 50 steps of search_codes and 0.837 for 390; the whole validation split,
+# 390 rounding steps beside the 50 search steps: 0.705 cm against 0.813 (docs/results.md, session 34).
+ROUNDING_STAGES = 30
+FREE_SHARE = 0.25
+ROUNDING_LEARNING_RATE = 0.01  # on the codes themselves: a fiftieth of a grid step a step
 
 # gradient(codes (T, d) float32) -> (d loss / d codes (T, d), loss)
 GradientFn = Callable[[np.ndarray], tuple[np.ndarray, float]]
@@ -34,13 +45,31 @@ def quantize(z: np.ndarray, levels: int) -> np.ndarray:
     return quantize_latent(np.tanh(z), levels).astype(np.float32)
 
 
+class Adam:
+    """Adam's update of one array of parameters (Kingma & Ba 2015), float64."""
+
+    def __init__(self, shape: tuple[int, ...], learning_rate: float):
+        self.learning_rate = learning_rate
+        self.first, self.second = np.zeros(shape), np.zeros(shape)  # the moment estimates
+        self.count = 0
+
+    def step(self, grad: np.ndarray) -> np.ndarray:
+        """The gradient -> the step to subtract from the parameters."""
+        self.count += 1
+        self.first = BETAS[0] * self.first + (1 - BETAS[0]) * grad
+        self.second = BETAS[1] * self.second + (1 - BETAS[1]) * grad ** 2
+        corrected_first = self.first / (1 - BETAS[0] ** self.count)
+        corrected_second = self.second / (1 - BETAS[1] ** self.count)
+        return self.learning_rate * corrected_first / (np.sqrt(corrected_second) + EPSILON)
+
+
 def search_codes(gradient: GradientFn, bounded: np.ndarray, levels: int, steps: int,
                  learning_rate: float = LEARNING_RATE, keep_at: tuple[int, ...] = ()) -> tuple[np.ndarray, list[float], list[np.ndarray]]:
     """Start at the encoder's bounded latent (T, d) in [-1, 1] and take `steps` Adam steps. Returns the codes of least
     loss among the steps + 1 scored, the loss of each scored step (the first is the encoder's), and for each step k
     of `keep_at` the codes of least loss among the first k + 1 scored (candidates that a caller can judge otherwise)."""
     z = np.arctanh(np.clip(np.asarray(bounded, dtype=np.float64), -BOUND, BOUND))  # (T, d)
-    first, second = np.zeros_like(z), np.zeros_like(z)  # Adam's moment estimates
+    adam = Adam(z.shape, learning_rate)
     best_codes, losses, kept = None, [], {}
     for step in range(steps + 1):
         codes = quantize(z, levels)
@@ -53,9 +82,44 @@ def search_codes(gradient: GradientFn, bounded: np.ndarray, levels: int, steps: 
         if step == steps:
             break
         grad_z = np.asarray(grad_codes, dtype=np.float64) * (1.0 - np.tanh(z) ** 2)  # straight through the rounding
-        first = BETAS[0] * first + (1 - BETAS[0]) * grad_z
-        second = BETAS[1] * second + (1 - BETAS[1]) * grad_z ** 2
-        corrected_first = first / (1 - BETAS[0] ** (step + 1))
-        corrected_second = second / (1 - BETAS[1] ** (step + 1))
-        z = z - learning_rate * corrected_first / (np.sqrt(corrected_second) + EPSILON)
+        z = z - adam.step(grad_z)
     return best_codes, losses, [kept.get(k, best_codes) for k in keep_at]
+
+
+class CodeDescent:
+    """Adam on codes (T, d) themselves, off the grid within [-1, 1]; values marked `frozen` stay where they are."""
+
+    def __init__(self, gradient: GradientFn, codes: np.ndarray, learning_rate: float = ROUNDING_LEARNING_RATE):
+        self.gradient = gradient
+        self.codes = np.clip(np.asarray(codes, dtype=np.float64), -1.0, 1.0)  # (T, d)
+        self.frozen = np.zeros(self.codes.shape, dtype=bool)
+        self.adam = Adam(self.codes.shape, learning_rate)
+
+    def steps(self, count: int) -> None:
+        for _ in range(count):
+            grad, _ = self.gradient(self.codes.astype(np.float32))
+            step = self.adam.step(np.where(self.frozen, 0.0, np.asarray(grad, dtype=np.float64)))
+            self.codes = np.where(self.frozen, self.codes, np.clip(self.codes - step, -1.0, 1.0))
+
+    def round_nearest(self, share: float, levels: int) -> None:
+        """Put the free values nearest the grid on it, and freeze them, until `share` of all values are on it."""
+        grid = quantize_latent(self.codes, levels)
+        gap = np.where(self.frozen, np.inf, np.abs(self.codes - grid)).ravel()
+        wanted = int(round(share * self.codes.size)) - int(self.frozen.sum())
+        if wanted > 0:
+            self.frozen.flat[np.argsort(gap, kind="stable")[:wanted]] = True
+        self.codes = np.where(self.frozen, grid, self.codes)
+
+
+def round_in_stages(gradient: GradientFn, bounded: np.ndarray, levels: int, steps: int) -> np.ndarray:
+    """Start at the encoder's bounded latent (T, d) and take about FREE_SHARE of `steps` Adam steps on the codes off
+    the grid; then in each of ROUNDING_STAGES stages round another 1/ROUNDING_STAGES of the values (those nearest the
+    grid) and spend an equal share of the other steps on the values still free. Returns codes (T, d) on the grid."""
+    descent = CodeDescent(gradient, bounded)
+    stage_steps = int((1.0 - FREE_SHARE) * steps) // (ROUNDING_STAGES - 1)
+    descent.steps(steps - stage_steps * (ROUNDING_STAGES - 1))  # 390 steps: 100 free, then 10 a stage
+    for stage in range(1, ROUNDING_STAGES + 1):
+        descent.round_nearest(stage / ROUNDING_STAGES, levels)
+        if stage < ROUNDING_STAGES:
+            descent.steps(stage_steps)
+    return quantize_latent(descent.codes, levels).astype(np.float32)

@@ -465,15 +465,17 @@ class PatternGenerator:
         return None if sure is None else sure[0]
 
     def sample_latents(self, feeds, request: GenerationRequest, indices: list[int], attempts: list[int], guidance: float,
-                       empty: np.ndarray | None = None) -> np.ndarray:
+                       empty: np.ndarray | None = None, noise: np.ndarray | None = None) -> np.ndarray:
         """Latents (n, 39 G, d) on the code grid for the given sample indices and their attempt numbers, from the
         condition feeds of `condition_feeds` (the sampler as `generate` runs it, before decoding). `empty` (39,) bool:
         slots held at the auto-encoder's empty-slot latent (`empty_slots`: those the request leaves empty), whether or
-        not the attempt's feeds keep the sketch."""
+        not the attempt's feeds keep the sketch. `noise` (n, 39, S): x_T of each latent, where a benchmark draws from other
+        streams than (seed, sample index, attempt)."""
         conditional, unconditional = feeds
         n = len(indices)
         repeat = lambda batch: {k: np.repeat(v, n, axis=0) for k, v in batch.items()}  # noqa: E731
-        noise = np.stack([initial_noise(request.seed, i, a, self.denoiser.token_shape) for i, a in zip(indices, attempts)])  # (n, 39, S)
+        if noise is None:
+            noise = np.stack([initial_noise(request.seed, i, a, self.denoiser.token_shape) for i, a in zip(indices, attempts)])  # (n, 39, S)
         composed = {}
         if self.sketch_led(request, conditional):
             composed = dict(text_only=repeat(without_sketch(feeds)[0]), sketch_guidance=SKETCH_LED_SKETCH_GUIDANCE * guidance)
