@@ -30,7 +30,7 @@ BETAS = (0.9, 0.999)
 EPSILON = 1e-8
 BOUND = 1.0 - 1e-6  # |tanh z| below 1, so that z = atanh(bounded) is finite
 # round_in_stages: a quarter of its steps off the grid, then this many stages. Validation [0:30], 1.3.1, Panel L2: 390
-# steps in 30 stages 0.779 cm, against 1.023 for 50 steps of search_codes and 0.837 for 390; the whole validation split,
+# steps in 30 stages 0.777 cm, against 1.023 for 50 steps of search_codes and 0.837 for 390; the whole validation split,
 # 390 rounding steps beside the 50 search steps: 0.705 cm against 0.813 (docs/results.md, session 34).
 ROUNDING_STAGES = 30
 FREE_SHARE = 0.25
