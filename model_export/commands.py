@@ -196,9 +196,10 @@ def cmd_evaluate(args) -> int:
         return 2
     result = evaluate_autoencoder(runtime, samples, search_steps=steps, rounding_steps=args.rounding_steps)
     result["metrics"]["search_steps"] = float(steps)
-    rounded = f", {args.rounding_steps} rounding steps" if args.rounding_steps else ""
+    rounded = ""
     if args.rounding_steps:
         result["metrics"]["rounding_steps"] = float(args.rounding_steps)
+        rounded = f", {args.rounding_steps} rounding steps"
     print(f"evaluate ae ({args.split} of {args.data}, {steps} search steps{rounded}): " + format_metrics(result["metrics"]))
     if result["failures"]:
         print(f"failed: {', '.join(result['failures'][:20])}{' ...' if len(result['failures']) > 20 else ''}")
