@@ -8,7 +8,7 @@ For each validation sample [start:stop], the evaluation's text + sketch + body r
 first draw, draw c > 0 starts from the noise stream (seed, 0, 0, c)). Each draw is decoded, graded to the body, and
 scored against the ground truth. Then, over the first K draws of each request (each K of --keep), one is kept by:
 - first: draw 0 (the pipeline's first draw before any redraw);
-- misses: the fewest misses the pipeline counts (`_asked_misses`, `_slot_misses`, panels that came apart);
+- misses: the fewest misses the pipeline counts (`draw_misses`);
 - misses, then sketch: of those, the one whose clean drawings (`clean_drawings`, both views) are nearest the request's
   (the mean symmetric chamfer distance of their ink, in pixels of the 128 x 128 input);
 - misses, then vote, then sketch: of the fewest misses, those whose panel set the most draws share, then the nearest;
@@ -37,8 +37,7 @@ from service.conditions.attributes import BodyLengths  # noqa: E402
 from service.conditions.body import complete_measurements  # noqa: E402
 from service.conditions.sketch import SKETCH_VIEWS, clean_drawings  # noqa: E402
 from service.inference.models import MODEL_DIR  # noqa: E402
-from service.inference.pipeline import (DEFAULT_GUIDANCE, DEFAULT_STEPS, PatternGenerator, _asked_misses,  # noqa: E402
-                                        _slot_misses, initial_noise)
+from service.inference.pipeline import DEFAULT_GUIDANCE, DEFAULT_STEPS, PatternGenerator, draw_misses, initial_noise  # noqa: E402
 from service.pattern.metrics import ReconstructionScores  # noqa: E402
 from service.pattern.panel_slots import occupied_slots  # noqa: E402
 
@@ -77,13 +76,14 @@ def scored_draws(generator: PatternGenerator, sample, draws: int, seed: int) -> 
             kept.append(None)
             continue
         spec, came_apart = drawn
-        contradicted, parts = _asked_misses(stated, spec, lengths, named_parts=True)
+        misses, _ = draw_misses(stated, spec, lengths, came_apart, None if sure is None else sure[1], named_parts=True,
+                                makeable=True)
         scores = ReconstructionScores()
         scores.add(truth, spec, True)
         drawings = clean_drawings(spec, body)
         distance = np.mean([chamfer(drawings[view], getattr(request, f"sketch_{view}")) for view in SKETCH_VIEWS])
         kept.append(dict(scores=scores, distance=float(distance), panels=occupied_slots(spec.pattern.panels).tobytes(),
-                         misses=contradicted + parts + int(came_apart) + _slot_misses(None if sure is None else sure[1], spec, True)))
+                         misses=misses))
     return kept
 
 

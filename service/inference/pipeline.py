@@ -380,10 +380,8 @@ class PatternGenerator:
                 if as_asked is not None:
                     spec, _ = shape_necklines(spec, as_asked)
                     spec, _ = fit_lengths(spec, as_asked, lengths)
-                # A draw whose panels came apart from the garment (sewn back or dropped) ranks below one that came whole,
-                # and so does one whose panel set no garment has (`makeable_slots`: a gap after the gores).
-                contradicted, parts = _asked_misses(requested, spec, lengths, named_parts=named)
-                misses = contradicted + parts + int(came_apart) + _slot_misses(filled, spec, self.check_attributes)
+                misses, parts = draw_misses(requested, spec, lengths, came_apart, filled, named_parts=named,
+                                            makeable=self.check_attributes)
                 if best[i] is None or misses < best[i][0]:
                     best[i] = (misses, parts, spec)
         if any(b is None for b in best):
@@ -486,6 +484,17 @@ class PatternGenerator:
                            self.denoiser.clip_x0, **composed)
         latent = (x0 * self.denoiser.latent_scale).reshape(n, *self.autoencoder.latent_shape)  # (n, 39 G, d)
         return self.autoencoder.quantize(np.clip(latent, -1.0, 1.0))
+
+
+def draw_misses(requested, spec, lengths, came_apart: bool, filled: np.ndarray | None, named_parts: bool,
+                makeable: bool) -> tuple[int, int]:
+    """(how many misses a draw counts, and of them the parts the prompt names otherwise drawn): what `generate` ranks
+    a sample's draws by, the fewest first. A draw whose panels came apart from the garment (sewn back or dropped)
+    ranks below one that came whole, and so does one whose panel set no garment has (`makeable_slots`: a gap after the
+    gores); with the asked-for garment's contradictions (`_asked_misses`) and the sketch's surely filled slots it
+    leaves empty (`_slot_misses`)."""
+    contradicted, parts = _asked_misses(requested, spec, lengths, named_parts=named_parts)
+    return contradicted + parts + int(came_apart) + _slot_misses(filled, spec, makeable), parts
 
 
 def _slot_misses(filled: np.ndarray | None, spec, makeable: bool) -> int:
