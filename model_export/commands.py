@@ -73,6 +73,14 @@ def cmd_dataset_drawn(args) -> int:
     return 0
 
 
+def cmd_dataset_searched(args) -> int:
+    from model_export.ae.searched_codes import build_searched_codes
+
+    build_searched_codes(args.src, args.out, steps=args.steps, limit=args.limit, model_dir=args.model_dir,
+                         batch_size=args.batch_size)
+    return 0
+
+
 def cmd_evaluate_generate(args) -> int:
     from model_export.diffusion.evaluate import CONDITIONS, evaluate_generation, format_generation_metrics, record_generation_metrics
     from service.inference.pipeline import PatternGenerator
@@ -324,6 +332,14 @@ def register(commands) -> None:
     d.add_argument("--limit", type=int, default=0)
     d.add_argument("--model-dir", default=None)
     d.set_defaults(run=cmd_dataset_drawn)
+    c = sub.add_parser("searched", help="the code search's codes of the auto-encoder's training patterns beside them (a decoder for searched codes)")
+    c.add_argument("--src", required=True, action="append", help="a GarmentCodeData-layout folder; repeat for more")
+    c.add_argument("--out", required=True, help="an .npz file; a rerun continues it")
+    c.add_argument("--steps", type=int, default=50, help="search steps a pattern")
+    c.add_argument("--limit", type=int, default=0, help="only the first N training patterns")
+    c.add_argument("--batch-size", type=int, default=64)
+    c.add_argument("--model-dir", default="service/models")
+    c.set_defaults(run=cmd_dataset_searched)
 
     from model_export.engine.sample import DEFAULT_SPACE
     from model_export.engine.variants import VARIANTS

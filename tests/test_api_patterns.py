@@ -180,10 +180,11 @@ def test_decode_of_an_unknown_field_or_wrong_type_is_422(client):
 
 
 def test_decode_never_returns_a_pattern_that_is_invalid_after_repair(client):
-    # Codes drawn at random from the grid, one of the few draws whose decoding stays invalid (auto-encoder 1.3.0: a
-    # gore of 0.3 cm^2; seed 1 was one for 1.2.0's decoder, a cuff of 0.5 cm^2). (A constant latent, [[-1] * 6] * 312,
-    # was one until a panel in a slot its bottom lacks was dropped at decoding.)
-    latent = np.random.default_rng(9).choice([-1.0, -0.5, 0.0, 0.5, 1.0], size=(312, 6)).tolist()
+    # Codes drawn at random from the grid, one of the few draws whose decoding stays invalid (auto-encoder 1.6.1: the
+    # only one of grid seeds 0-59, a cuff whose outline folds over 26 cm^2; seed 9 was one for 1.3.0's and 1.3.1's
+    # decoders, a gore of 0.3 cm^2, and seed 1 for 1.2.0's, a cuff of 0.5 cm^2). (A constant latent,
+    # [[-1] * 6] * 312, was one until a panel in a slot its bottom lacks was dropped at decoding.)
+    latent = np.random.default_rng(11).choice([-1.0, -0.5, 0.0, 0.5, 1.0], size=(312, 6)).tolist()
     response = client.post("/decode", json={"latent": latent})
     found = problems(response)
     assert "not valid even after repair" in response.json()["detail"]

@@ -587,3 +587,80 @@ def test_the_exported_decoder_has_no_shape_arithmetic(tmp_path):
     _, decoder_path = export_onnx(model, tmp_path)
     ops = [node.op_type for node in onnx.load(str(decoder_path)).graph.node]
     assert "Shape" not in ops and "Gather" not in ops  # reshapes by constant sizes only
+
+
+def _independent_quadratics(goals: np.ndarray):
+    """A batch gradient (B, T, d) -> (grad, loss (B,)) of one quadratic bowl a row, and each row's own gradient."""
+    def batch(codes):
+        return 2.0 * (codes - goals), ((codes - goals) ** 2).sum(axis=(1, 2))
+
+    def row(b):
+        return lambda codes: (2.0 * (codes - goals[b]), float(((codes - goals[b]) ** 2).sum()))
+
+    return batch, row
+
+
+def test_the_batched_search_is_the_services_search_for_each_pattern():
+    from model_export.ae.searched_codes import search_batch
+    from service.inference import code_search
+
+    rng = np.random.default_rng(3)
+    goals = np.round(rng.uniform(-1, 1, (3, 8, 4)) * 2) / 2
+    bounded = rng.uniform(-0.9, 0.9, goals.shape)
+    batch, row = _independent_quadratics(goals)
+    codes, losses = search_batch(batch, bounded, np.zeros(goals.shape[:2], dtype=bool), 2, 30)
+    for b in range(len(goals)):
+        alone, alone_losses, _ = code_search.search_codes(row(b), bounded[b], 2, 30)
+        np.testing.assert_array_equal(codes[b], alone)
+        assert losses[b, 0] == alone_losses[0] and losses[b, 1] == min(alone_losses)
+    assert (losses[:, 1] < losses[:, 0]).all()
+
+
+def test_the_batched_search_holds_the_codes_of_empty_slots_where_the_encoder_put_them():
+    from model_export.ae.searched_codes import search_batch
+    from service.inference import code_search
+
+    rng = np.random.default_rng(4)
+    goals = np.round(rng.uniform(-1, 1, (2, 6, 3)) * 2) / 2
+    bounded = rng.uniform(-0.9, 0.9, goals.shape)
+    held = np.zeros(goals.shape[:2], dtype=bool)
+    held[0, :2] = held[1, 4:] = True
+    codes, _ = search_batch(_independent_quadratics(goals)[0], bounded, held, 2, 40)
+    encoder_codes = code_search.quantize(np.arctanh(bounded), 2)
+    np.testing.assert_array_equal(codes[held], encoder_codes[held])
+    assert not np.array_equal(codes[~held], encoder_codes[~held])  # the free tokens moved
+
+
+def test_searched_codes_are_written_as_drawn_pairs_with_the_services_loss(tmp_path):
+    from model_export.ae.export import installed_autoencoder
+    from model_export.ae.gradient import refinement_loss
+    from model_export.ae.searched_codes import build_searched_codes
+    from model_export.ae.train import load_drawn_pairs
+    from service.pattern.representation import NUM_SLOTS
+
+    models, _ = _export_tiny_trained(tmp_path)
+    _write_samples(tmp_path / "more", 10)
+    out = tmp_path / "searched.npz"
+    summary = build_searched_codes([str(tmp_path / "more")], str(out), steps=6, model_dir=str(models), batch_size=3)
+    saved = np.load(out)
+    assert summary["pairs"] == len(saved["ids"]) > 0 and set(saved["conditions"]) == {"searched"}
+    assert (saved["losses"][:, 1] <= saved["losses"][:, 0]).all()
+
+    model, stats = installed_autoencoder(models)
+    loss = refinement_loss(model, stats)
+    parameters = [p.detach() for p in model.decoder.parameters()]
+    levels, groups = model.cfg.levels, model.cfg.groups
+    for k in range(len(saved["ids"])):
+        target = torch.from_numpy(standardize(saved["features"][k].astype(np.float64), stats).astype(np.float32))[None]
+        codes = torch.from_numpy(saved["codes"][k].astype(np.float32) / levels)[None]
+        assert abs(float(loss(codes, target, *parameters)[0]) - saved["losses"][k, 1]) < 1e-4  # the service's loss
+        with torch.no_grad():
+            encoder_codes = torch.round(torch.tanh(model.encoder(target)) * levels)[0].numpy()  # (T, d) levels
+        filled = (saved["features"][k][:, rep.EDGE_MASK] > 0).reshape(NUM_SLOTS, -1).any(-1)
+        empty = np.repeat(~filled, groups)
+        np.testing.assert_array_equal(saved["codes"][k][empty], encoder_codes[empty])
+
+    again = build_searched_codes([str(tmp_path / "more")], str(out), steps=6, model_dir=str(models), batch_size=3)
+    assert again["searched"] == 0 and again["pairs"] == summary["pairs"]  # a rerun continues: nothing left to search
+    trained, held_out = load_drawn_pairs([str(out)], stats, levels)
+    assert len(trained.ids) + len(held_out.ids) == summary["pairs"]

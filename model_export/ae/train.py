@@ -245,9 +245,9 @@ def plot_history(history: list[dict], path: str | Path) -> None:
     axes[1].set_yscale("log"); axes[1].set_xlabel("step"); axes[1].legend(fontsize=7); axes[1].set_title("validation losses")
     axes[2].plot([h["step"] for h in val], [h["edge_vector_cm"] for h in val], marker="o", label="whole latent")
     # a grown latent: its base codes alone as well; code_noise: codes missed as a denoiser misses them; drawn_codes:
-    # the held-out codes a generator drew
+    # the held-out pairs of its files, codes a generator drew (`dataset drawn`) or the code search found (`dataset searched`)
     extra_curves = {"base_edge_vector_cm": "base codes alone", "moved_edge_vector_cm": "codes moved as code_noise",
-                    "drawn_edge_vector_cm": "held-out drawn codes"}
+                    "drawn_edge_vector_cm": "held-out drawn_codes pairs"}
     shown = [key for key in extra_curves if val and all(key in h for h in val)]
     for key in shown:
         axes[2].plot([h["step"] for h in val], [h[key] for h in val], marker="o", label=extra_curves[key])
