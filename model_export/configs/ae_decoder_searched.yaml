@@ -6,6 +6,8 @@
 # finds for it (the slots it leaves empty held at the encoder's codes). Half of every batch is such pairs; the other
 # half the encoder's codes of all the auto-encoder's training patterns, which keep it a decoder of the codes the
 # generator draws. The encoder is frozen: codes, empty-slot codes and the generator's latent space stay.
+# Measured (docs/results.md, session 35): candidate 1.6.0, validation Panel L2 with 50 search steps 0.774 cm against
+# 1.3.1's 0.813; its second round (ae_decoder_searched2.yaml) gave 0.759 cm and was installed as 1.6.1.
 data_dirs: ["../shared/data/garmentcodedata", "runs/engine_mean", "runs/engine_mean21"]
 out_dir: runs/ae_decoder_searched
 model: AE-S
