@@ -600,24 +600,24 @@ def _independent_quadratics(goals: np.ndarray):
     return batch, row
 
 
-def test_the_batched_search_is_the_services_search_for_each_pattern():
-    from model_export.ae.searched_codes import search_batch
+def test_a_batch_is_searched_as_each_of_its_patterns_alone():
     from service.inference import code_search
 
     rng = np.random.default_rng(3)
     goals = np.round(rng.uniform(-1, 1, (3, 8, 4)) * 2) / 2
     bounded = rng.uniform(-0.9, 0.9, goals.shape)
     batch, row = _independent_quadratics(goals)
-    codes, losses = search_batch(batch, bounded, np.zeros(goals.shape[:2], dtype=bool), 2, 30)
+    codes, losses, (kept,) = code_search.search_batch(batch, bounded, 2, 30, keep_at=(10,))
+    assert losses.shape == (31, 3)
     for b in range(len(goals)):
-        alone, alone_losses, _ = code_search.search_codes(row(b), bounded[b], 2, 30)
+        alone, alone_losses, (alone_kept,) = code_search.search_codes(row(b), bounded[b], 2, 30, keep_at=(10,))
         np.testing.assert_array_equal(codes[b], alone)
-        assert losses[b, 0] == alone_losses[0] and losses[b, 1] == min(alone_losses)
-    assert (losses[:, 1] < losses[:, 0]).all()
+        np.testing.assert_array_equal(kept[b], alone_kept)
+        assert list(losses[:, b]) == alone_losses
+    assert (losses.min(axis=0) < losses[0]).all()
 
 
 def test_the_batched_search_holds_the_codes_of_empty_slots_where_the_encoder_put_them():
-    from model_export.ae.searched_codes import search_batch
     from service.inference import code_search
 
     rng = np.random.default_rng(4)
@@ -625,7 +625,7 @@ def test_the_batched_search_holds_the_codes_of_empty_slots_where_the_encoder_put
     bounded = rng.uniform(-0.9, 0.9, goals.shape)
     held = np.zeros(goals.shape[:2], dtype=bool)
     held[0, :2] = held[1, 4:] = True
-    codes, _ = search_batch(_independent_quadratics(goals)[0], bounded, held, 2, 40)
+    codes, _, _ = code_search.search_batch(_independent_quadratics(goals)[0], bounded, 2, 40, held=held)
     encoder_codes = code_search.quantize(np.arctanh(bounded), 2)
     np.testing.assert_array_equal(codes[held], encoder_codes[held])
     assert not np.array_equal(codes[~held], encoder_codes[~held])  # the free tokens moved

@@ -7,10 +7,10 @@ decoder was only ever trained on the encoder's codes. Trained on the searched co
 an auto-decoder makes (codes fitted to the decoder, then the decoder to the codes), it can learn to draw what the
 search reaches more precisely, and the search, starting from the encoder's codes as the service's does, to reach it.
 
-The search is the service's (`code_search.search_codes`: Adam on the pre-quantization latent, straight through the
-rounding, the least-loss codes kept) on the loss the service searches with (`gradient.refinement_loss`), run on a batch
-of patterns at once in torch: each pattern's loss is its own (`torch.func.vmap`), so its codes move as they would
-alone. One change: the codes of the slots a pattern leaves empty stay the encoder's, so the decoder is never taught
+The search is the service's (`code_search.search_batch`, which `code_search.search_codes` runs on a batch of one: Adam
+on the pre-quantization latent, straight through the rounding, the least-loss codes kept) on the loss the service
+searches with (`gradient.refinement_loss`), on a batch of patterns at once with the decoder in torch: each pattern's
+loss is its own (`torch.func.vmap`), so its codes move as they would alone. One change: the codes of the slots a pattern leaves empty stay the encoder's, so the decoder is never taught
 another code for an empty slot than the one the generator holds empty slots at.
 
 The file has the layout of `sewingldm dataset drawn`'s (codes as int8 levels, raw features, ids), is written every
@@ -61,30 +61,6 @@ def batch_loss_gradient(decoder: torch.nn.Module, scales: dict, target: torch.Te
     return gradient
 
 
-def search_batch(gradient, bounded: np.ndarray, empty_tokens: np.ndarray, levels: int, steps: int,
-                 learning_rate: float = code_search.LEARNING_RATE) -> tuple[np.ndarray, np.ndarray]:
-    """`code_search.search_codes` for a batch: the encoder's bounded latents (B, T, d), the latent tokens of empty slots
-    (B, T) held where the encoder put them -> the least-loss codes (B, T, d) of steps + 1 scored, and the loss of the
-    encoder's codes and of those (B, 2)."""
-    z = np.arctanh(np.clip(bounded.astype(np.float64), -code_search.BOUND, code_search.BOUND))  # (B, T, d)
-    adam = code_search.Adam(z.shape, learning_rate)
-    held = empty_tokens[..., None]  # (B, T, 1)
-    best_codes, best_loss, first_loss = None, None, None
-    for step in range(steps + 1):
-        codes = code_search.quantize(z, levels)  # (B, T, d)
-        grad_codes, loss = gradient(codes)
-        if best_codes is None:
-            best_codes, best_loss, first_loss = codes.copy(), loss.copy(), loss.copy()
-        else:
-            better = loss < best_loss  # (B,)
-            best_codes[better], best_loss[better] = codes[better], loss[better]
-        if step == steps:
-            break
-        grad_z = np.where(held, 0.0, grad_codes * (1.0 - np.tanh(z) ** 2))  # straight through the rounding
-        z = z - adam.step(grad_z)
-    return best_codes, np.stack([first_loss, best_loss], axis=1)
-
-
 def _save(path: Path, rows: dict[str, list]) -> None:
     np.savez(path, codes=np.stack(rows["codes"]).astype(np.int8), features=np.stack(rows["features"]).astype(np.float32),
              ids=np.array(rows["ids"]), seeds=np.zeros(len(rows["ids"]), dtype=np.int64),
@@ -131,8 +107,9 @@ def build_searched_codes(sources: list[str], out: str, steps: int = code_search.
                 bounded = torch.tanh(model.encoder(target)).numpy()  # (b, T, d)
             filled = (raw[..., rep.EDGE_MASK] > 0).reshape(len(raw), NUM_SLOTS, -1).any(-1)  # (b, 39)
             empty_tokens = np.repeat(~filled, groups, axis=1)  # (b, 39 G): a slot's G tokens are consecutive
-            codes, losses = search_batch(batch_loss_gradient(model.decoder, scales, target), bounded, empty_tokens,
-                                         levels, steps)
+            codes, step_losses, _ = code_search.search_batch(batch_loss_gradient(model.decoder, scales, target), bounded,
+                                                             levels, steps, held=empty_tokens)
+            losses = np.stack([step_losses[0], step_losses.min(axis=0)], axis=1)  # (b, 2): the encoder's, the best
             rows["codes"] += list(np.round(codes * levels).astype(np.int8))
             rows["features"] += list(raw.astype(np.float32))
             rows["ids"] += ids

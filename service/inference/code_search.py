@@ -68,22 +68,43 @@ def search_codes(gradient: GradientFn, bounded: np.ndarray, levels: int, steps: 
     """Start at the encoder's bounded latent (T, d) in [-1, 1] and take `steps` Adam steps. Returns the codes of least
     loss among the steps + 1 scored, the loss of each scored step (the first is the encoder's), and for each step k
     of `keep_at` the codes of least loss among the first k + 1 scored (candidates that a caller can judge otherwise)."""
-    z = np.arctanh(np.clip(np.asarray(bounded, dtype=np.float64), -BOUND, BOUND))  # (T, d)
+    def one_of_one(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # (1, T, d) -> (1, T, d), (1,)
+        grad, loss = gradient(codes[0])
+        return np.asarray(grad)[None], np.array([loss], dtype=np.float64)
+
+    codes, losses, kept = search_batch(one_of_one, np.asarray(bounded)[None], levels, steps, learning_rate, keep_at)
+    return codes[0], [float(loss) for loss in losses[:, 0]], [k[0] for k in kept]
+
+
+def search_batch(gradient: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]], bounded: np.ndarray, levels: int,
+                 steps: int, learning_rate: float = LEARNING_RATE, keep_at: tuple[int, ...] = (),
+                 held: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
+    """`search_codes` for a batch of patterns, each searched as if alone: bounded latents (B, T, d) and a gradient
+    (codes (B, T, d) -> (d loss_b / d codes_b (B, T, d), loss_b (B,))). `held` (B, T) marks latent tokens kept where
+    the encoder put them. Returns each pattern's least-loss codes (B, T, d), the losses of every scored step
+    (steps + 1, B), and for each step k of `keep_at` the least-loss codes (B, T, d) among the first k + 1 scored."""
+    z = np.arctanh(np.clip(np.asarray(bounded, dtype=np.float64), -BOUND, BOUND))  # (B, T, d)
     adam = Adam(z.shape, learning_rate)
-    best_codes, losses, kept = None, [], {}
+    best_codes, best_loss, losses, kept = None, None, [], {}
     for step in range(steps + 1):
-        codes = quantize(z, levels)
+        codes = quantize(z, levels)  # (B, T, d)
         grad_codes, loss = gradient(codes)
-        losses.append(float(loss))
-        if best_codes is None or loss < min(losses[:-1]):
-            best_codes = codes
+        loss = np.asarray(loss, dtype=np.float64)  # (B,)
+        losses.append(loss)
+        if best_codes is None:
+            best_codes, best_loss = codes.copy(), loss.copy()
+        else:
+            better = loss < best_loss  # (B,)
+            best_codes[better], best_loss[better] = codes[better], loss[better]
         if step in keep_at:
-            kept[step] = best_codes
+            kept[step] = best_codes.copy()
         if step == steps:
             break
         grad_z = np.asarray(grad_codes, dtype=np.float64) * (1.0 - np.tanh(z) ** 2)  # straight through the rounding
+        if held is not None:
+            grad_z = np.where(held[..., None], 0.0, grad_z)  # no gradient, so Adam never moves them
         z = z - adam.step(grad_z)
-    return best_codes, losses, [kept.get(k, best_codes) for k in keep_at]
+    return best_codes, np.stack(losses), [kept.get(k, best_codes) for k in keep_at]
 
 
 class CodeDescent:
