@@ -14,7 +14,7 @@ loss is its own (`torch.func.vmap`), so its codes move as they would alone. One 
 another code for an empty slot than the one the generator holds empty slots at.
 
 The file has the layout of `sewingldm dataset drawn`'s (codes as int8 levels, raw features, ids), is written every
-batch, and a rerun continues where it stopped.
+`SAVE_EVERY` batches and at the end, and a rerun continues where it stopped.
 """
 
 from __future__ import annotations
@@ -38,6 +38,7 @@ from service.pattern.representation import NUM_SLOTS
 from service.pattern.standardization import standardize
 
 CONDITIONS = "searched"  # the `conditions` column of the file: these codes were searched, not drawn
+SAVE_EVERY = 8  # batches: the file is written whole (170 kB a pattern), so not after every batch
 
 
 def batch_loss_gradient(decoder: torch.nn.Module, scales: dict, target: torch.Tensor):
@@ -92,7 +93,9 @@ def build_searched_codes(sources: list[str], out: str, steps: int = code_search.
     todo = [s for s in samples if s.sample_id not in visited]
     started, out_of_range, skipped = time.time(), 0, 0
     batches = range(0, len(todo), batch_size)
-    for start in tqdm(batches, desc="searched codes", unit="batch", disable=not sys.stderr.isatty()):
+    for number, start in enumerate(tqdm(batches, desc="searched codes", unit="batch", disable=not sys.stderr.isatty())):
+        if number and number % SAVE_EVERY == 0 and rows["codes"]:
+            _save(path, rows)
         batch = todo[start:start + batch_size]
         raw, ids, skipped_ids = encode_samples(batch)  # (b, R, 29)
         skipped += len(skipped_ids)
@@ -114,8 +117,8 @@ def build_searched_codes(sources: list[str], out: str, steps: int = code_search.
             rows["features"] += list(raw.astype(np.float32))
             rows["ids"] += ids
             rows["losses"] += list(losses)
-        if rows["codes"]:
-            _save(path, rows)
+    if rows["codes"]:
+        _save(path, rows)
     losses = np.stack(rows["losses"]) if rows["losses"] else np.zeros((0, 2))
     summary = {"pairs": len(rows["codes"]), "searched": len(todo), "out_of_range": out_of_range, "skipped": skipped,
                "encoder_loss": float(losses[:, 0].mean()) if len(losses) else 0.0,
