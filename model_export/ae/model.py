@@ -17,7 +17,7 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-from service.pattern.representation import MAX_EDGES, NUM_FEATURES, NUM_SLOTS
+from service.pattern.representation import EDGE_MASK, MAX_EDGES, NUM_FEATURES, NUM_SLOTS
 
 
 @dataclass
@@ -230,6 +230,13 @@ def grow_latent(model: "PatternAutoEncoder", groups: int) -> None:
     model.encoder.to_latent, model.decoder.from_latent = grown_to, grown_from
     cfg.base_groups = cfg.base_groups or cfg.groups
     cfg.groups = groups
+
+
+def filled_slot_tokens(features: torch.Tensor, groups: int) -> torch.Tensor:
+    """Standardized (or raw) patterns (B, 1443, 29) -> (B, 39 G) bool: the latent tokens of the slots a panel fills (a
+    slot's G tokens are consecutive; the edge mask standardizes to +-1, so > 0 reads it either way)."""
+    filled = (features[..., EDGE_MASK] > 0).reshape(len(features), NUM_SLOTS, -1).any(-1)  # (B, 39)
+    return filled.repeat_interleave(groups, dim=1)  # (B, 39 G)
 
 
 def extra_group_mask(cfg: AutoEncoderConfig) -> torch.Tensor:

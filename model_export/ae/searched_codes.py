@@ -30,11 +30,10 @@ from tqdm import tqdm
 from model_export.ae.export import installed_autoencoder
 from model_export.ae.gradient import REFINEMENT_LOSS_WEIGHTS, TAG_WEIGHT, tag_loss
 from model_export.ae.losses import autoencoder_losses
+from model_export.ae.model import filled_slot_tokens
 from model_export.ae.train import loss_scales
 from model_export.data import encode_samples, find_samples, split_samples
 from service.inference import code_search
-from service.pattern import representation as rep
-from service.pattern.representation import NUM_SLOTS
 from service.pattern.standardization import standardize
 
 CONDITIONS = "searched"  # the `conditions` column of the file: these codes were searched, not drawn
@@ -108,8 +107,7 @@ def build_searched_codes(sources: list[str], out: str, steps: int = code_search.
             target = torch.from_numpy(standardized)
             with torch.no_grad():
                 bounded = torch.tanh(model.encoder(target)).numpy()  # (b, T, d)
-            filled = (raw[..., rep.EDGE_MASK] > 0).reshape(len(raw), NUM_SLOTS, -1).any(-1)  # (b, 39)
-            empty_tokens = np.repeat(~filled, groups, axis=1)  # (b, 39 G): a slot's G tokens are consecutive
+            empty_tokens = ~filled_slot_tokens(target, groups).numpy()  # (b, 39 G)
             codes, step_losses, _ = code_search.search_batch(batch_loss_gradient(model.decoder, scales, target), bounded,
                                                              levels, steps, held=empty_tokens)
             losses = np.stack([step_losses[0], step_losses.min(axis=0)], axis=1)  # (b, 2): the encoder's, the best

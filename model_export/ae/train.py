@@ -25,7 +25,7 @@ import torch
 from tqdm import tqdm
 
 from model_export.ae.losses import autoencoder_losses
-from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, grow_decoder, grow_latent
+from model_export.ae.model import CONFIGS, AutoEncoderConfig, PatternAutoEncoder, filled_slot_tokens, grow_decoder, grow_latent
 from model_export.data import config_from_file, encode_samples, find_samples, ids_hash, is_validation_id, split_samples
 from service.pattern import representation as rep
 from service.pattern.representation import NUM_SLOTS
@@ -187,8 +187,7 @@ def code_moves(features: torch.Tensor, model_cfg: AutoEncoderConfig, chances: li
     value moves k levels (k = 1..len(chances)) with chance chances[k - 1] * scales[b], up or down alike; empty slots
     keep their codes, so the decoder still reads a slot's presence as trained."""
     b, t, d = len(features), NUM_SLOTS * model_cfg.groups, model_cfg.latent_dim
-    filled = (features[..., rep.EDGE_MASK] > 0).reshape(b, NUM_SLOTS, -1).any(-1)  # (B, 39)
-    filled = filled.repeat_interleave(model_cfg.groups, dim=1)[..., None]  # (B, 39 G, 1)
+    filled = filled_slot_tokens(features, model_cfg.groups)[..., None]  # (B, 39 G, 1)
     p = torch.tensor(chances, dtype=torch.float32)[None, :] * scales[:, None]  # (B, K)
     p = torch.cat([(1.0 - p.sum(1, keepdim=True)).clamp(min=0.0), p], dim=1)  # (B, K + 1): stay, move 1..K
     distance = torch.multinomial(p, t * d, replacement=True, generator=generator).reshape(b, t, d)  # (B, T, d)
