@@ -241,18 +241,34 @@ paths:
           maximum: 200
           minimum: 0
           description: 'Steps of the code search that improves the encoder''s codes against
-            the decoder, about 15 ms each on 2 cores; the searched codes are
-            returned only where they decode closer to the pattern. 0: the
-            encoder''s codes alone, within a few ms. On the validation split, 50
-            steps (what sewingldm reconstruct takes) bring Panel L2 from 1.42 to
-            0.91 cm.'
+            the decoder, about 4 ms each on 2 cores; the searched codes are returned only
+            where they decode closer to the pattern. 0: the encoder''s codes alone, within
+            a few ms. On the validation split (auto-encoder 1.6.1), 50 steps bring Panel
+            L2 from 1.20 to 0.76 cm.'
           default: 0
           title: Search Steps
-        description: 'Steps of the code search that improves the encoder''s codes against the
-          decoder, about 15 ms each on 2 cores; the searched codes are returned
-          only where they decode closer to the pattern. 0: the encoder''s codes
-          alone, within a few ms. On the validation split, 50 steps (what
-          sewingldm reconstruct takes) bring Panel L2 from 1.42 to 0.91 cm.'
+        description: 'Steps of the code search that improves the encoder''s codes against
+          the decoder, about 4 ms each on 2 cores; the searched codes are returned only
+          where they decode closer to the pattern. 0: the encoder''s codes alone, within
+          a few ms. On the validation split (auto-encoder 1.6.1), 50 steps bring Panel L2
+          from 1.20 to 0.76 cm.'
+      - name: move_steps
+        in: query
+        required: false
+        schema:
+          type: integer
+          maximum: 400
+          minimum: 0
+          description: 'Moves of one code value by one level after the search, tried in
+            the order the decoder''s gradient ranks them and kept where they lower its loss,
+            about 4 ms each; returned only where they decode closer. On the validation split,
+            50 steps and 100 moves: Panel L2 0.69 cm; 200 steps and 400 moves: 0.59 cm.'
+          default: 0
+          title: Move Steps
+        description: 'Moves of one code value by one level after the search, tried in the
+          order the decoder''s gradient ranks them and kept where they lower its loss, about
+          4 ms each; returned only where they decode closer. On the validation split, 50
+          steps and 100 moves: Panel L2 0.69 cm; 200 steps and 400 moves: 0.59 cm.'
       requestBody:
         content:
           application/json:
@@ -923,6 +939,11 @@ components:
           type: integer
           title: Search Steps
           description: 'the steps of the code search asked for (0: the encoder''s codes)'
+        move_steps:
+          type: integer
+          title: Move Steps
+          description: the moves of single code values asked for after the search
+          default: 0
         model:
           $ref: '#/components/schemas/ModelRef'
       type: object
@@ -932,8 +953,8 @@ components:
       - search_steps
       - model
       title: EncodeResponse
-      description: 'A pattern''s latent codes: `shape[0]` tokens of `shape[1]` values,
-        each on the FSQ grid in [-1, 1].'
+      description: 'A pattern''s latent codes: `shape[0]` tokens of `shape[1]` values, each
+        on the FSQ grid in [-1, 1].'
     ErrorResponse:
       properties:
         detail:

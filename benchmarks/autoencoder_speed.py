@@ -1,11 +1,12 @@
 """Benchmark: the auto-encoder through onnxruntime, one pattern at a time (batch 1), as the service runs it.
 
-    python benchmarks/autoencoder_speed.py [DATA_DIR] [--limit N] [--threads T] [--search-steps S] [--model-dir DIR]
+    python benchmarks/autoencoder_speed.py [DATA_DIR] [--limit N] [--threads T] [--search-steps S] [--move-steps M]
+        [--model-dir DIR]
 
 Prints the median and p90 per pattern of: the encoder session alone, the decoder session alone, one step of the
 code search (the decoder's gradient graph), and the whole path (specification -> tensor -> encoder -> codes ->
-decoder -> repair -> validated JSON) with the encoder's codes and with S steps of the code search (as /encode and
-`sewingldm reconstruct` run by default).
+decoder -> repair -> validated JSON) with the encoder's codes and with S steps of the code search and M moves after it
+(as `sewingldm reconstruct` runs by default: 200 steps and 2 moves a step; /encode takes steps alone).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from service.inference.autoencoder import PatternAutoEncoderRuntime  # noqa: E402
-from service.inference.code_search import OFFLINE_SEARCH_STEPS  # noqa: E402
+from service.inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps  # noqa: E402
 from service.inference.models import MODEL_DIR  # noqa: E402
 from service.pattern.representation import encode_pattern  # noqa: E402
 from service.pattern.spec import load_specification, specification_files  # noqa: E402
@@ -35,8 +36,10 @@ def main() -> None:
     parser.add_argument("--limit", type=int, default=200)
     parser.add_argument("--threads", type=int, default=None)
     parser.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS)
+    parser.add_argument("--move-steps", type=int, default=None, help="default: 2 a search step")
     parser.add_argument("--model-dir", default=str(MODEL_DIR), help="a folder with manifest.json (a candidate's)")
     args = parser.parse_args()
+    moves = default_move_steps(args.search_steps) if args.move_steps is None else args.move_steps
     runtime = PatternAutoEncoderRuntime(args.model_dir, threads=args.threads)
     specs = [load_specification(p) for p in specification_files(Path(args.data))[: args.limit]]
     encoder_ms, decoder_ms, step_ms, whole_ms, searched_ms = [], [], [], [], []
@@ -51,7 +54,7 @@ def main() -> None:
         t3 = time.perf_counter()
         runtime.reconstruct(spec)
         t4 = time.perf_counter()
-        runtime.reconstruct(spec, args.search_steps)
+        runtime.reconstruct(spec, args.search_steps, 0, moves)
         t5 = time.perf_counter()
         encoder_ms.append((t1 - t0) * 1e3)
         decoder_ms.append((t2 - t1) * 1e3)
@@ -62,13 +65,13 @@ def main() -> None:
     def p90(values):
         return float(np.percentile(values, 90))
 
-    searched = f"reconstruct, {args.search_steps} search steps"
+    searched = f"reconstruct, {args.search_steps} steps, {moves} moves"
     for name, values in (("encoder", encoder_ms), ("decoder", decoder_ms), ("search step", step_ms),
                          ("reconstruct, encoder's codes", whole_ms), (searched, searched_ms)):
         print(f"{name:>32}: median {statistics.median(values):.2f} ms, p90 {p90(values):.2f} ms")
     print(f"summary: {len(specs)} patterns, encoder median {statistics.median(encoder_ms):.2f} ms, decoder median "
           f"{statistics.median(decoder_ms):.2f} ms (targets <= 10 ms each), search step {statistics.median(step_ms):.2f} ms, "
-          f"whole reconstruction {statistics.median(whole_ms):.2f} ms, with {args.search_steps} search steps "
+          f"whole reconstruction {statistics.median(whole_ms):.2f} ms, with {args.search_steps} search steps and {moves} moves "
           f"{statistics.median(searched_ms):.0f} ms")
 
 

@@ -183,6 +183,19 @@ def cmd_export(args) -> int:
     return 0
 
 
+def metrics_key(search_steps: int, rounding_steps: int, move_steps: int) -> str:
+    """The manifest key of an auto-encoder evaluation's figures: `metrics` for the offline commands' default search,
+    else `metrics_search_steps_N`, with `_rounding_steps_R` for a rounding and `_move_steps_M` for moves other than
+    the default for N steps."""
+    from service.inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps
+
+    if (search_steps, rounding_steps, move_steps) == (OFFLINE_SEARCH_STEPS, 0, default_move_steps(OFFLINE_SEARCH_STEPS)):
+        return "metrics"
+    key = f"metrics_search_steps_{search_steps}"
+    key += f"_rounding_steps_{rounding_steps}" if rounding_steps else ""
+    return key + (f"_move_steps_{move_steps}" if move_steps != default_move_steps(search_steps) else "")
+
+
 def cmd_evaluate(args) -> int:
     if args.model == "generate":
         return cmd_evaluate_generate(args)
@@ -191,32 +204,31 @@ def cmd_evaluate(args) -> int:
     from service.inference.autoencoder import PatternAutoEncoderRuntime
 
     from service.cli import search_options
-    from service.inference.code_search import OFFLINE_SEARCH_STEPS
+    from service.inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps
     from service.inference.models import ModelUnavailable
 
     samples = selected_samples(args)
     runtime = PatternAutoEncoderRuntime(args.model_dir)
     steps = OFFLINE_SEARCH_STEPS if args.search_steps is None else args.search_steps
+    moves = default_move_steps(steps) if args.move_steps is None else args.move_steps
+    options = search_options(steps, args.rounding_steps, moves)
     try:
-        runtime.check_search(steps, args.rounding_steps)
+        runtime.check_search(steps, args.rounding_steps, moves)
     except (ValueError, ModelUnavailable) as error:
-        print(f"{search_options(steps, args.rounding_steps)}: {error}", file=sys.stderr)
+        print(f"{options}: {error}", file=sys.stderr)
         return 2
-    result = evaluate_autoencoder(runtime, samples, search_steps=steps, rounding_steps=args.rounding_steps)
-    result["metrics"]["search_steps"] = float(steps)
-    rounded = ""
+    result = evaluate_autoencoder(runtime, samples, search_steps=steps, rounding_steps=args.rounding_steps, move_steps=moves)
+    result["metrics"].update(search_steps=float(steps), move_steps=float(moves))
     if args.rounding_steps:
         result["metrics"]["rounding_steps"] = float(args.rounding_steps)
-        rounded = f", {args.rounding_steps} rounding steps"
-    print(f"evaluate ae ({args.split} of {args.data}, {steps} search steps{rounded}): " + format_metrics(result["metrics"]))
+    print(f"evaluate ae ({args.split} of {args.data}; {options}): " + format_metrics(result["metrics"]))
     if result["failures"]:
         print(f"failed: {', '.join(result['failures'][:20])}{' ...' if len(result['failures']) > 20 else ''}")
     if args.json:
         with open(args.json, "w") as handle:
             json.dump(result, handle, indent=2)
     if args.update_manifest:  # the default search's figures are the entry's `metrics`, any other's beside them
-        key = "metrics" if steps == OFFLINE_SEARCH_STEPS else f"metrics_search_steps_{steps}"
-        key += f"_rounding_steps_{args.rounding_steps}" if args.rounding_steps else ""
+        key = metrics_key(steps, args.rounding_steps, moves)
         write_metrics(args.model_dir, {**result["metrics"], "split": args.split, "data": str(args.data)}, key)
     return 0
 
@@ -301,7 +313,9 @@ def register(commands) -> None:
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
     p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
     p.add_argument("--search-steps", type=int, default=None,
-                   help="ae: steps of the code search per pattern, as /encode takes them (default: sewingldm reconstruct's, 50; 0: the encoder's codes)")
+                   help="ae: steps of the code search per pattern, as /encode takes them (default: sewingldm reconstruct's, 200; 0: the encoder's codes)")
+    p.add_argument("--move-steps", type=int, default=None,
+                   help="ae: moves of one code value after the search, as sewingldm reconstruct takes them (default: 2 a search step, at most 400)")
     p.add_argument("--rounding-steps", type=int, default=0,
                    help="ae: steps of the rounding in stages per pattern, as sewingldm reconstruct takes them (0: none)")
     p.add_argument("--no-grade", action="store_true", help="generate: the draws not graded to the sample's body (the rest as served)")

@@ -12,7 +12,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 
-from .inference.code_search import OFFLINE_SEARCH_STEPS
+from .inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps
 from .pattern.compare import compare_patterns
 from .pattern.render import VIEWS, render_png, render_svg
 from .pattern.representation import RepresentationError, decode_pattern, encode_pattern
@@ -96,10 +96,11 @@ def cmd_reconstruct(args) -> int:
     except ModelUnavailable as error:
         print(f"cannot load the auto-encoder: {error}", file=sys.stderr)
         return 2
+    move_steps = default_move_steps(args.search_steps) if args.move_steps is None else args.move_steps
     try:
-        runtime.check_search(args.search_steps, args.rounding_steps)
+        runtime.check_search(args.search_steps, args.rounding_steps, move_steps)
     except (ValueError, ModelUnavailable) as error:
-        print(f"{search_options(args.search_steps, args.rounding_steps)}: {error}", file=sys.stderr)
+        print(f"{search_options(args.search_steps, args.rounding_steps, move_steps)}: {error}", file=sys.stderr)
         return 2
     files = specification_files(Path(args.dir))
     out_dir = Path(args.out)
@@ -107,7 +108,7 @@ def cmd_reconstruct(args) -> int:
     written = invalid = failed = 0
     for path in tqdm(files, desc="reconstruct", unit="pattern", disable=not sys.stderr.isatty()):
         try:
-            decoded = runtime.reconstruct(load_specification(path), args.search_steps, args.rounding_steps)
+            decoded = runtime.reconstruct(load_specification(path), args.search_steps, args.rounding_steps, move_steps)
         except (SpecificationError, RepresentationError) as error:
             failed += 1
             print(f"{path}: cannot encode: {error}", file=sys.stderr)
@@ -122,10 +123,11 @@ def cmd_reconstruct(args) -> int:
     return 0 if written == len(files) else 1
 
 
-def search_options(search_steps: int, rounding_steps: int) -> str:
-    """The code-search options a command was given, as its user wrote them: what an error about them names."""
-    given = [f"--search-steps {search_steps}"] if search_steps or not rounding_steps else []
-    return ", ".join(given + ([f"--rounding-steps {rounding_steps}"] if rounding_steps else []))
+def search_options(search_steps: int, rounding_steps: int, move_steps: int = 0) -> str:
+    """The code-search options a command ran with: what an error about them, or a summary of its figures, names."""
+    given = [f"--search-steps {search_steps}"] if search_steps or not (rounding_steps or move_steps) else []
+    given += [f"--rounding-steps {rounding_steps}"] if rounding_steps else []
+    return ", ".join(given + ([f"--move-steps {move_steps}"] if move_steps else []))
 
 
 def cmd_install(args) -> int:
@@ -181,7 +183,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model-dir", default=None, help="a folder with manifest.json (default: the installed models)")
     p.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS,
                    help="steps of the code search that improves the encoder's codes of each pattern against the decoder "
-                        "(0: the encoder's codes, about 4 ms; each step about 15 ms on 2 cores)")
+                        "(0: the encoder's codes, about 4 ms; each step about 4 ms on 2 cores; on the validation split, "
+                        "the default's 400 steps and 400 moves: Panel L2 0.55 cm, 2.8 s a pattern; 50 steps and 100 moves: "
+                        "0.69 cm, 0.6 s)")
+    p.add_argument("--move-steps", type=int, default=None,
+                   help="moves of one code value by one level, tried in the order the decoder's gradient ranks them and "
+                        "kept where they lower the loss, after the search (default: 2 a search step, at most 400; about 4 ms each)")
     p.add_argument("--rounding-steps", type=int, default=0,
                    help="steps of the closer, slower search that optimises the codes off the grid and rounds them in stages, "
                         "its codes kept where they decode closer (0: none; 390, with the 50 search steps: Panel L2 on the "

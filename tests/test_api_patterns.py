@@ -59,22 +59,26 @@ def test_encode_gives_the_encoders_codes_and_searches_codes_that_decode_as_close
     for document in documents:
         encoded = client.post("/encode", json=document).json()
         searched = client.post("/encode", params={"search_steps": 20}, json=document).json()
+        moved = client.post("/encode", params={"search_steps": 20, "move_steps": 20}, json=document).json()
         assert encoded["search_steps"] == 0 and searched["search_steps"] == 20
-        assert {v for row in searched["latent"] for v in row} <= {-1.0, -0.5, 0.0, 0.5, 1.0}
+        assert (encoded["move_steps"], searched["move_steps"], moved["move_steps"]) == (0, 0, 20)
+        for body in (searched, moved):
+            assert {v for row in body["latent"] for v in row} <= {-1.0, -0.5, 0.0, 0.5, 1.0}
         ranks = []
-        for body in (encoded, searched):
+        for body in (encoded, searched, moved):
             decoded = client.post("/decode", json={"latent": body["latent"]})
             assert decoded.status_code == 200
             scores = ReconstructionScores()
             scores.add(parse_specification(document), parse_specification(decoded.json()), True)
             ranks.append(scores.rank())
-        assert ranks[1] >= ranks[0]
+        assert ranks[2] >= ranks[1] >= ranks[0]
 
 
-@pytest.mark.parametrize("steps", ["-1", "201", "many", "2.5"])
-def test_encode_refuses_search_steps_out_of_range_naming_the_query(client, skirt_document, steps):
-    found = problems(client.post("/encode", params={"search_steps": steps}, json=skirt_document))
-    assert [p["where"] for p in found] == ["query.search_steps"]
+@pytest.mark.parametrize("query, steps", [("search_steps", "-1"), ("search_steps", "201"), ("search_steps", "many"),
+                                          ("search_steps", "2.5"), ("move_steps", "-3"), ("move_steps", "401")])
+def test_encode_refuses_steps_out_of_range_naming_the_query(client, skirt_document, query, steps):
+    found = problems(client.post("/encode", params={query: steps}, json=skirt_document))
+    assert [p["where"] for p in found] == [f"query.{query}"]
 
 
 def test_encode_without_a_decoder_gradient_is_503_only_when_a_search_is_asked(skirt_document, monkeypatch):
@@ -89,7 +93,7 @@ def test_encode_without_a_decoder_gradient_is_503_only_when_a_search_is_asked(sk
     monkeypatch.setattr(PatternAutoEncoderRuntime, "__init__", without_gradient)
     with serving() as client:
         response = client.post("/encode", params={"search_steps": 10}, json=skirt_document)
-        assert response.status_code == 503 and "search_steps=0" in response.json()["detail"]
+        assert response.status_code == 503 and "search_steps=0 and move_steps=0" in response.json()["detail"]
         assert client.post("/encode", json=skirt_document).status_code == 200
 
 

@@ -97,23 +97,42 @@ def test_reconstruct_refuses_a_negative_search_naming_the_option(tmp_path, capsy
     assert "--search-steps -1: search steps must be 0 or more" in capsys.readouterr().err
     assert main(["reconstruct", str(tmp_path), "--out", str(tmp_path / "out"), "--search-steps", "0", "--rounding-steps", "-5"]) == 2
     assert "--rounding-steps -5: rounding steps must be 0 or more" in capsys.readouterr().err
+    assert main(["reconstruct", str(tmp_path), "--out", str(tmp_path / "out"), "--search-steps", "5", "--move-steps", "-2"]) == 2
+    assert "--search-steps 5, --move-steps -2: move steps must be 0 or more" in capsys.readouterr().err
 
 
 @needs_shared_data
-def test_the_rounding_in_stages_decodes_real_patterns_as_close_or_closer_than_the_search(runtime):
-    """`encode_and_decode(spec, search, rounding)` keeps the rounding's codes only where they decode closer (by
-    `ReconstructionScores.rank`), so a pattern never comes back further from itself than with the search alone."""
+@pytest.mark.parametrize("rounding, moves", [(60, 0), (0, 40)])
+def test_the_rounding_and_the_moves_decode_real_patterns_as_close_or_closer_than_the_search(runtime, rounding, moves):
+    """`encode_and_decode(spec, search, rounding, moves)` keeps the rounding's and the moves' codes only where they
+    decode closer (by `ReconstructionScores.rank`), so a pattern never comes back further from itself than with the
+    search alone."""
     from service.pattern.metrics import ReconstructionScores
 
     for folder in sorted(GARMENTCODEDATA.iterdir())[:2]:
         spec = load_specification(folder / f"{folder.name}_specification.json")
         ranks = []
-        for rounding in (0, 60):
-            _, decoded = runtime.encode_and_decode(spec, 10, rounding)
+        for extra in ((0, 0), (rounding, moves)):
+            _, decoded = runtime.encode_and_decode(spec, 10, *extra)
             scores = ReconstructionScores()
             scores.add(spec, decoded.specification, decoded.valid)
             ranks.append(scores.rank())
         assert ranks[1] >= ranks[0]
+
+
+@needs_shared_data
+def test_the_moves_lower_the_search_loss_of_a_real_pattern(runtime):
+    from service.inference import code_search
+    from service.pattern import representation as rep
+
+    folder = sorted(GARMENTCODEDATA.iterdir())[0]
+    features = rep.encode_pattern(load_specification(folder / f"{folder.name}_specification.json")).edge_features
+    gradient = runtime.loss_gradient(features)
+    searched, losses, _ = code_search.search_codes(gradient, runtime.encode_features(features[None])[0], runtime.levels, 20)
+    moved = runtime.move_codes(features, searched, 30)
+    assert gradient(moved)[1] < min(losses)
+    np.testing.assert_array_equal(moved, runtime.quantize(moved))
+    assert np.abs(moved - searched).sum() <= 30 * 0.5  # at most one level a scored move
 
 
 @needs_shared_data

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from service.inference.code_search import CodeDescent, quantize, round_in_stages, search_codes
+from service.inference.code_search import (CodeDescent, default_move_steps, descend_by_moves, kept_steps, quantize,
+                                          round_in_stages, search_codes)
 
 LEVELS = 2
 
@@ -114,3 +115,79 @@ def test_the_descent_leaves_frozen_values_and_rounds_the_nearest_first():
     descent.steps(200)
     np.testing.assert_array_equal(descent.codes[:, [2, 4]], [[0.5, -1.0]] * 2)
     np.testing.assert_allclose(descent.codes[:, [0, 1, 3]], 0.9, atol=1e-3)
+
+
+def counted(gradient):
+    """`gradient`, and a list that grows by one at each of its calls."""
+    calls = []
+
+    def wrapped(codes):
+        calls.append(np.array(codes))
+        return gradient(codes)
+
+    return wrapped, calls
+
+
+def test_the_moves_walk_the_codes_level_by_level_to_the_best_ones():
+    rng = np.random.default_rng(4)
+    goal = quantize(rng.standard_normal((6, 6)) * 2, LEVELS)
+    start = np.clip(goal + rng.choice([-1.0, -0.5, 0.5, 1.0], goal.shape), -1, 1)  # on the grid, 1-2 levels off
+    levels_off = int(np.abs(start - goal).sum() / 0.5)
+    gradient, calls = counted(quadratic_towards(goal))
+    codes, loss = descend_by_moves(gradient, start, LEVELS, evaluations=500)
+    np.testing.assert_array_equal(codes, goal)
+    assert loss == 0.0 and codes.dtype == np.float32
+    assert len(calls) == 1 + levels_off  # each scored move was taken: the gradient ranks a quadratic's moves right
+    np.testing.assert_array_equal(descend_by_moves(quadratic_towards(goal), start, LEVELS, evaluations=500)[0], codes)
+
+
+def test_the_moves_stop_at_their_budget_and_never_end_above_the_start():
+    goal = np.full((3, 6), 1.0)
+    start = np.full((3, 6), -1.0)
+    gradient, calls = counted(quadratic_towards(goal))
+    codes, loss = descend_by_moves(gradient, start, LEVELS, evaluations=5)
+    assert len(calls) == 6 and np.abs(codes - start).sum() == 5 * 0.5
+    assert loss == quadratic_towards(goal)(codes)[1] < quadratic_towards(goal)(start)[1]
+
+    def misleading(codes):  # every move the gradient ranks first goes uphill
+        _, value = quadratic_towards(goal)(codes)
+        return -np.ones_like(codes), value
+
+    codes, loss = descend_by_moves(misleading, goal, LEVELS, evaluations=100)
+    np.testing.assert_array_equal(codes, goal)  # no move lowered the loss: the start comes back
+    assert loss == 0.0
+    assert descend_by_moves(quadratic_towards(goal), start, LEVELS, evaluations=0)[1] == quadratic_towards(goal)(start)[1]
+
+
+def test_the_moves_leave_the_minimum_that_stalls_the_search():
+    """Pairs of values that must sum to 0.6 (as in the rounding test above). The search moves both values of a pair
+    together, so their rounded sum jumps from 0 to 1.0; a move changes one value alone and reaches 0.5."""
+    def paired(codes):
+        sums = codes[:, 0] + codes[:, 1]  # (T,)
+        grad = np.zeros_like(codes)
+        grad[:, 0] = grad[:, 1] = 2 * (sums - 0.6)
+        return grad, float(((sums - 0.6) ** 2).sum())
+
+    searched, losses, _ = search_codes(paired, np.zeros((8, 2)), LEVELS, steps=100)
+    np.testing.assert_allclose(searched.sum(axis=1), 1.0)
+    codes, loss = descend_by_moves(paired, searched, LEVELS, evaluations=100)
+    np.testing.assert_allclose(codes.sum(axis=1), 0.5)
+    assert loss < min(losses)
+
+
+def test_the_kept_candidates_and_the_default_moves_scale_with_the_search():
+    assert kept_steps(50) == (25,) and kept_steps(10) == (5,)  # half of a short search, as before session 36
+    assert kept_steps(200) == (25, 50, 75, 100, 125, 150, 175)
+    assert default_move_steps(0) == 0 and default_move_steps(50) == 100
+    assert default_move_steps(200) == default_move_steps(400) == 400  # MAX_MOVE_STEPS: more moves stall
+
+
+def test_the_manifest_key_of_an_evaluation_names_what_differs_from_the_default():
+    from model_export.commands import metrics_key
+
+    assert metrics_key(400, 0, 400) == "metrics"
+    assert metrics_key(0, 0, 0) == "metrics_search_steps_0"  # the encoder's codes, as before session 36
+    assert metrics_key(50, 0, 100) == "metrics_search_steps_50"
+    assert metrics_key(50, 0, 0) == "metrics_search_steps_50_move_steps_0"
+    assert metrics_key(50, 390, 100) == "metrics_search_steps_50_rounding_steps_390"
+    assert metrics_key(400, 0, 0) == "metrics_search_steps_400_move_steps_0"

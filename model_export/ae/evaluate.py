@@ -15,9 +15,10 @@ from service.pattern.spec import SpecificationError
 
 
 def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sample], search_steps: int = 0,
-                         rounding_steps: int = 0) -> dict:
+                         rounding_steps: int = 0, move_steps: int = 0) -> dict:
     """Reconstruct every sample and score it; returns the metrics, codebook usage and failures. Each pattern is
-    encoded (with `search_steps` of the code search, `rounding_steps` of the rounding in stages) and decoded alone (`encode_and_decode`), as /encode, /decode and `sewingldm
+    encoded (with `search_steps` of the code search, `rounding_steps` of the rounding in stages, `move_steps` moves of
+    one value) and decoded alone (`encode_and_decode`), as /encode, /decode and `sewingldm
     reconstruct` run them: the int8 networks quantize their activations per call, so a batch of 32 decodes a little
     otherwise (before session 26 the figures were batched: Panel L2 1.432 cm on the validation split, 1.423 alone)."""
     scores = ReconstructionScores()
@@ -25,7 +26,7 @@ def evaluate_autoencoder(runtime: PatternAutoEncoderRuntime, samples: list[Sampl
     for sample in tqdm(samples, desc="evaluate ae", unit="pattern", disable=not sys.stderr.isatty()):
         try:
             spec = sample.load_pattern()
-            codes, decoded = runtime.encode_and_decode(spec, search_steps, rounding_steps)  # (T, d), its decoding
+            codes, decoded = runtime.encode_and_decode(spec, search_steps, rounding_steps, move_steps)  # (T, d), its decoding
         except (SpecificationError, RepresentationError):
             skipped.append(sample.sample_id)
             continue

@@ -68,7 +68,7 @@ def _save(path: Path, rows: dict[str, list]) -> None:
              losses=np.stack(rows["losses"]).astype(np.float32))
 
 
-def build_searched_codes(sources: list[str], out: str, steps: int = code_search.OFFLINE_SEARCH_STEPS, limit: int = 0,
+def build_searched_codes(sources: list[str], out: str, steps: int = 50, limit: int = 0,
                          model_dir: str = "service/models", batch_size: int = 64, max_standardized_value: float = 16.5,
                          threads: int = 2) -> dict:
     """Search `steps` steps for the codes of each training pattern (the auto-encoder's split) of `sources` with the

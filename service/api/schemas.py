@@ -112,6 +112,7 @@ class EncodeResponse(BaseModel):
     latent: list[list[float]]
     shape: tuple[int, int]
     search_steps: int = Field(description="the steps of the code search asked for (0: the encoder's codes)")
+    move_steps: int = Field(0, description="the moves of single code values asked for after the search")
     model: ModelRef
 
 

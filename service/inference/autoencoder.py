@@ -114,33 +114,42 @@ class PatternAutoEncoderRuntime:
         x = standardize(np.asarray(edge_features, dtype=np.float64), self.stats).astype(np.float32)
         return self.encoder.run(None, {"edge_features": x})[0]
 
-    def encode_latent(self, spec: Specification, search_steps: int = 0) -> np.ndarray:
+    def encode_latent(self, spec: Specification, search_steps: int = 0, move_steps: int = 0) -> np.ndarray:
         """A specification -> its latent codes (T, d), each value in {-1, ..., 1} in steps of 1/n: the encoder's,
-        or with `search_steps` > 0 the codes a search from them finds where they decode closer to `spec`
-        (`encode_and_decode`)."""
-        if search_steps:
-            return self.encode_and_decode(spec, search_steps)[0]
+        or with `search_steps` or `move_steps` > 0 the codes a search and moves from them find where they decode
+        closer to `spec` (`encode_and_decode`)."""
+        if search_steps or move_steps:
+            return self.encode_and_decode(spec, search_steps, move_steps=move_steps)[0]
         features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
         return self.quantize(self.encode_features(features[None]))[0]
 
-    def encode_and_decode(self, spec: Specification, search_steps: int = 0,
-                          rounding_steps: int = 0) -> tuple[np.ndarray, DecodedPattern]:
+    def encode_and_decode(self, spec: Specification, search_steps: int = 0, rounding_steps: int = 0,
+                          move_steps: int = 0) -> tuple[np.ndarray, DecodedPattern]:
         """A specification -> its codes (T, d) and their repaired, validated decoding. With `search_steps` > 0 the
-        codes are, of the encoder's, the search's best after half its steps and its best after all, those that
-        decode closest to `spec` (`closest_codes`). On the validation split, 50 steps: Panel L2 0.907 cm with the
-        three, 0.927 with the encoder's and the search's last best alone (docs/results.md). With `rounding_steps` > 0
-        the codes that `code_search.round_in_stages` finds in that many steps are a candidate too (`round_codes`)."""
+        codes are, of the encoder's, the search's best after every `code_search.KEEP_EVERY` of its steps (after half
+        of them, for a search of fewer than twice as many) and its best after all, those that decode closest to
+        `spec` (`closest_codes`). On the validation split, 50 steps: Panel L2 0.907 cm with the three, 0.927 with the
+        encoder's and the search's last best alone (docs/results.md); 200 steps, 0.669 cm keeping three and 0.653
+        keeping nine (session 36). With `rounding_steps` > 0 the codes that `code_search.round_in_stages` finds in
+        that many steps are a candidate too (`round_codes`), and with `move_steps` > 0 those that
+        `code_search.descend_by_moves` reaches from the search's best codes (or the encoder's) in that many scored
+        moves (`move_codes`)."""
         features = rep.encode_pattern(spec, max_edges=self.max_edges).edge_features
         bounded = self.encode_features(features[None])[0]
         encoded = self.quantize(bounded)
-        if not search_steps and not rounding_steps:
+        if not search_steps and not rounding_steps and not move_steps:
             return encoded, self.decode_latent(encoded)
-        candidates = [encoded]
+        from . import code_search  # it rounds with this module's quantize_latent, so it imports this module
+
+        candidates, searched = [encoded], encoded
         if search_steps:
-            searched, (half,) = self.search_codes(features, bounded, search_steps, keep_at=(search_steps // 2,))
-            candidates += [half, searched]
+            keep_at = code_search.kept_steps(search_steps)
+            searched, kept = self.search_codes(features, bounded, search_steps, keep_at=keep_at)
+            candidates += [*kept, searched]
         if rounding_steps:
             candidates.append(self.round_codes(features, bounded, rounding_steps))
+        if move_steps:
+            candidates.append(self.move_codes(features, searched, move_steps))
         return self.closest_codes(spec, candidates)
 
     def closest_codes(self, spec: Specification, candidates: list[np.ndarray]) -> tuple[np.ndarray, DecodedPattern]:
@@ -158,13 +167,15 @@ class PatternAutoEncoderRuntime:
         best = max(range(len(distinct)), key=lambda k: (ranks[k], -k))
         return distinct[best], decoded[best]
 
-    def check_search(self, steps: int, rounding_steps: int = 0) -> None:
-        """Raise ValueError for a negative step count (of the search or of `round_codes`), ModelUnavailable where
-        either is asked of an entry without the decoder's gradient: before a request or a command starts its work."""
-        for name, count in (("search", steps), ("rounding", rounding_steps)):
+    def check_search(self, steps: int, rounding_steps: int = 0, move_steps: int = 0) -> None:
+        """Raise ValueError for a negative step count (of the search, of `round_codes` or of `move_codes`),
+        ModelUnavailable where any is asked of an entry without the decoder's gradient: before a request or a command
+        starts its work."""
+        counts = (("search", steps), ("rounding", rounding_steps), ("move", move_steps))
+        for name, count in counts:
             if count < 0:
                 raise ValueError(f"{name} steps must be 0 or more, not {count}")
-        if (steps or rounding_steps) and self.gradient is None:
+        if any(count for _, count in counts) and self.gradient is None:
             raise self._missing_gradient()
 
     def _missing_gradient(self) -> ModelUnavailable:
@@ -187,6 +198,13 @@ class PatternAutoEncoderRuntime:
         from . import code_search
 
         return code_search.round_in_stages(self.loss_gradient(edge_features), bounded, self.levels, steps)
+
+    def move_codes(self, edge_features: np.ndarray, codes: np.ndarray, steps: int) -> np.ndarray:
+        """Raw features (R, 29) of a pattern and codes (T, d) on the grid -> the codes (T, d) that
+        `code_search.descend_by_moves` reaches from them in `steps` scored moves of one value by one level."""
+        from . import code_search
+
+        return code_search.descend_by_moves(self.loss_gradient(edge_features), codes, self.levels, steps)[0]
 
     def loss_gradient(self, edge_features: np.ndarray):
         """The decoder's reconstruction loss of one pattern's raw features (R, 29), as a function of codes (T, d) ->
@@ -219,5 +237,6 @@ class PatternAutoEncoderRuntime:
         """Latent (T, d) -> a repaired, validated pattern (or the problems that remain)."""
         return decode_and_validate(self.decode_outputs(self.check_latent(latent)[None])[0])
 
-    def reconstruct(self, spec: Specification, search_steps: int = 0, rounding_steps: int = 0) -> DecodedPattern:
-        return self.encode_and_decode(spec, search_steps, rounding_steps)[1]
+    def reconstruct(self, spec: Specification, search_steps: int = 0, rounding_steps: int = 0,
+                    move_steps: int = 0) -> DecodedPattern:
+        return self.encode_and_decode(spec, search_steps, rounding_steps, move_steps)[1]

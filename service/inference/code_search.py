@@ -11,6 +11,11 @@ never returns worse codes than the encoder by that loss.
 grid (Panel L2 on validation [0:30]: 0.35 cm with auto-encoder 1.3.1, against 1.02 cm for the 50-step search), so it
 first optimises the codes off the grid, then puts them on it a share at a time, the values nearest it first, each stage
 optimising the values still free against those already rounded (docs/results.md, session 34).
+
+`descend_by_moves` finishes a search on the grid itself: Adam on z steps every value at once through a rounding that
+hides most of each step, and stalls where no step of the whole latent lowers the loss, though moving one value by one
+level still would. It tries such moves one at a time, in the order the gradient ranks them, and keeps each that lowers
+the loss (validation [0:60], 1.6.1: Panel L2 0.676 cm after 200 search steps, 0.612 with 400 moves; session 36).
 """
 
 from __future__ import annotations
@@ -21,10 +26,15 @@ import numpy as np
 
 from .autoencoder import quantize_latent
 
-# `sewingldm reconstruct` and `sewingldm evaluate ae`, unless asked otherwise (docs/results.md, session 26). /encode
-# searches only when asked (`search_steps`): each step costs about 15 ms, and /encode answers within 10 ms.
-OFFLINE_SEARCH_STEPS = 50
-MAX_SEARCH_STEPS = 200
+# `sewingldm reconstruct` and `sewingldm evaluate ae`, unless asked otherwise: this many steps, then `default_move_steps`
+# moves. Validation [30:90], 1.6.1, Panel L2: 200 steps and 400 moves 0.601 cm, 400 and 400 0.572, 400 and 800 0.571,
+# 800 and 400 0.537 (2.1, 2.9, 3.2 and 4.4 s a pattern on two cores); the whole split: 50 steps alone 0.759 cm
+# (session 35), 50 and 100 moves 0.688, 200 and 400 0.592, 400 and 400 0.552 (session 36). /encode searches only when asked
+# (`search_steps`, `move_steps`): each step or move costs about 4 ms, and /encode answers within 10 ms without them.
+OFFLINE_SEARCH_STEPS = 400
+MAX_SEARCH_STEPS = 200  # /encode's bounds, with MAX_MOVE_STEPS: about 2.6 s of a request at most
+MOVES_PER_SEARCH_STEP = 2  # up to MAX_MOVE_STEPS: beyond it the moves stall in a local minimum (400 and 800 above)
+MAX_MOVE_STEPS = 400
 LEARNING_RATE = 0.05  # on z; a code moves one level after a few steps of a steady gradient
 BETAS = (0.9, 0.999)
 EPSILON = 1e-8
@@ -36,8 +46,32 @@ ROUNDING_STAGES = 30
 FREE_SHARE = 0.25
 ROUNDING_LEARNING_RATE = 0.01  # on the codes themselves: a fiftieth of a grid step a step
 
+# Candidates kept along a search, every this many steps, for `closest_codes` to judge by the decoded pattern: its loss
+# and Panel L2 part (validation split, 1.6.1, 200 steps: 0.669 cm keeping the best after 100 and after 200 steps,
+# 0.653 keeping the best after every 25; session 36).
+KEEP_EVERY = 25
+# descend_by_moves: moves tried from one point, in the gradient's order, before it is taken for a local minimum.
+# Validation [0:30], 1.6.1, 200 search steps then 400 moves, Panel L2: 0.707 cm trying 16, 0.676 trying 64, 0.675 trying
+# 256 (at 1.1 times the time of 64).
+MOVE_CANDIDATES = 64
+
 # gradient(codes (T, d) float32) -> (d loss / d codes (T, d), loss)
 GradientFn = Callable[[np.ndarray], tuple[np.ndarray, float]]
+
+
+def default_move_steps(search_steps: int) -> int:
+    """The moves of `descend_by_moves` that the offline commands take after a search of `search_steps` steps, unless
+    told otherwise: MOVES_PER_SEARCH_STEP a step up to MAX_MOVE_STEPS, so a search of 0 steps stays the encoder's
+    codes."""
+    return min(MOVES_PER_SEARCH_STEP * max(search_steps, 0), MAX_MOVE_STEPS)
+
+
+def kept_steps(steps: int) -> tuple[int, ...]:
+    """The steps of a search of `steps` after which its best codes are kept as candidates: every KEEP_EVERY, or half
+    of them for a search shorter than twice that (50 steps: 25, as before session 36)."""
+    if steps >= 2 * KEEP_EVERY:
+        return tuple(range(KEEP_EVERY, steps, KEEP_EVERY))
+    return (steps // 2,)
 
 
 def quantize(z: np.ndarray, levels: int) -> np.ndarray:
@@ -144,3 +178,31 @@ def round_in_stages(gradient: GradientFn, bounded: np.ndarray, levels: int, step
         if stage < ROUNDING_STAGES:
             descent.steps(stage_steps)
     return quantize_latent(descent.codes, levels).astype(np.float32)
+
+
+def descend_by_moves(gradient: GradientFn, codes: np.ndarray, levels: int, evaluations: int,
+                     candidates: int = MOVE_CANDIDATES) -> tuple[np.ndarray, float]:
+    """Greedy descent on the code grid from codes (T, d): move one value by one level (1 / levels) at a time, the
+    moves the gradient predicts to lower the loss most (g * move most negative) tried first, and keep the first that
+    does lower it. Stops after `evaluations` scored moves, or where none of the `candidates` best-ranked moves lowers
+    the loss. Returns the codes (T, d), on the grid and never of more loss than the start, and their loss."""
+    step = 1.0 / levels
+    codes = quantize_latent(np.asarray(codes, dtype=np.float64), levels)  # (T, d), on the grid
+    grad, loss = gradient(codes.astype(np.float32))
+    scored = 0
+    while scored < evaluations:
+        move = np.where(np.asarray(grad) > 0, -step, step)  # (T, d): each value's move downhill
+        gain = np.where(np.abs(codes + move) <= 1.0 + 1e-9, np.asarray(grad) * move, np.inf).ravel()  # predicted change
+        for index in np.argsort(gain, kind="stable")[:candidates]:
+            if gain[index] >= 0 or scored >= evaluations:
+                return codes.astype(np.float32), float(loss)
+            moved = codes.copy()
+            moved.flat[index] += move.flat[index]
+            moved_grad, moved_loss = gradient(moved.astype(np.float32))
+            scored += 1
+            if moved_loss < loss:
+                codes, grad, loss = moved, moved_grad, moved_loss
+                break
+        else:
+            break  # a local minimum among the best-ranked moves
+    return codes.astype(np.float32), float(loss)
