@@ -191,8 +191,9 @@ def descend_by_moves(gradient: GradientFn, codes: np.ndarray, levels: int, evalu
     grad, loss = gradient(codes.astype(np.float32))
     scored = 0
     while scored < evaluations:
-        move = np.where(np.asarray(grad) > 0, -step, step)  # (T, d): each value's move downhill
-        gain = np.where(np.abs(codes + move) <= 1.0 + 1e-9, np.asarray(grad) * move, np.inf).ravel()  # predicted change
+        grad = np.asarray(grad, dtype=np.float64)  # (T, d)
+        move = np.where(grad > 0, -step, step)  # (T, d): each value's move downhill
+        gain = np.where(np.abs(codes + move) <= 1.0 + 1e-9, grad * move, np.inf).ravel()  # predicted change
         for index in np.argsort(gain, kind="stable")[:candidates]:
             if gain[index] >= 0 or scored >= evaluations:
                 return codes.astype(np.float32), float(loss)
