@@ -6,7 +6,8 @@
 Prints the median and p90 per pattern of: the encoder session alone, the decoder session alone, one step of the
 code search (the decoder's gradient graph), and the whole path (specification -> tensor -> encoder -> codes ->
 decoder -> repair -> validated JSON) with the encoder's codes and with S steps of the code search and M moves after it
-(as `sewingldm reconstruct` runs by default: 200 steps and 2 moves a step; /encode takes steps alone).
+(as `sewingldm reconstruct` runs by default: 400 steps, then 2 moves a step, at most 400; /encode takes neither
+unless asked).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from service.inference.autoencoder import PatternAutoEncoderRuntime  # noqa: E402
-from service.inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps  # noqa: E402
+from service.inference.code_search import OFFLINE_SEARCH_STEPS, move_steps_for  # noqa: E402
 from service.inference.models import MODEL_DIR  # noqa: E402
 from service.pattern.representation import encode_pattern  # noqa: E402
 from service.pattern.spec import load_specification, specification_files  # noqa: E402
@@ -36,10 +37,10 @@ def main() -> None:
     parser.add_argument("--limit", type=int, default=200)
     parser.add_argument("--threads", type=int, default=None)
     parser.add_argument("--search-steps", type=int, default=OFFLINE_SEARCH_STEPS)
-    parser.add_argument("--move-steps", type=int, default=None, help="default: 2 a search step")
+    parser.add_argument("--move-steps", type=int, default=None, help="default: 2 a search step, at most 400")
     parser.add_argument("--model-dir", default=str(MODEL_DIR), help="a folder with manifest.json (a candidate's)")
     args = parser.parse_args()
-    moves = default_move_steps(args.search_steps) if args.move_steps is None else args.move_steps
+    moves = move_steps_for(args.search_steps, args.move_steps)
     runtime = PatternAutoEncoderRuntime(args.model_dir, threads=args.threads)
     specs = [load_specification(p) for p in specification_files(Path(args.data))[: args.limit]]
     encoder_ms, decoder_ms, step_ms, whole_ms, searched_ms = [], [], [], [], []

@@ -33,7 +33,7 @@ sys.path.insert(0, str(ROOT))
 
 from model_export.data import find_samples, split_samples  # noqa: E402
 from service.inference.autoencoder import PatternAutoEncoderRuntime  # noqa: E402
-from service.inference.code_search import CodeDescent, default_move_steps  # noqa: E402
+from service.inference.code_search import CodeDescent, move_steps_for  # noqa: E402
 from service.inference.models import MODEL_DIR  # noqa: E402
 from service.pattern import representation as rep  # noqa: E402
 from service.pattern.metrics import ReconstructionScores, format_table2  # noqa: E402
@@ -55,7 +55,7 @@ def main() -> int:
     parser.add_argument("--rounding-steps", type=int, default=390)
     args = parser.parse_args()
     autoencoder = PatternAutoEncoderRuntime(args.model_dir)
-    moves = default_move_steps(args.search_steps) if args.move_steps is None else args.move_steps
+    moves = move_steps_for(args.search_steps, args.move_steps)
     autoencoder.check_search(max(args.search_steps, 1), args.rounding_steps, moves)
     _, validation = split_samples(find_samples(args.data))
     scores = {name: ReconstructionScores() for name in DECODINGS}

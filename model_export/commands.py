@@ -204,13 +204,13 @@ def cmd_evaluate(args) -> int:
     from service.inference.autoencoder import PatternAutoEncoderRuntime
 
     from service.cli import search_options
-    from service.inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps
+    from service.inference.code_search import OFFLINE_SEARCH_STEPS, move_steps_for
     from service.inference.models import ModelUnavailable
 
     samples = selected_samples(args)
     runtime = PatternAutoEncoderRuntime(args.model_dir)
     steps = OFFLINE_SEARCH_STEPS if args.search_steps is None else args.search_steps
-    moves = default_move_steps(steps) if args.move_steps is None else args.move_steps
+    moves = move_steps_for(steps, args.move_steps)
     options = search_options(steps, args.rounding_steps, moves)
     try:
         runtime.check_search(steps, args.rounding_steps, moves)
@@ -313,7 +313,7 @@ def register(commands) -> None:
     p.add_argument("--update-manifest", action="store_true", help="record the metrics in the manifest")
     p.add_argument("--bare", action="store_true", help="generate: the denoiser alone, without the sketch reader, the redraws and the body grading")
     p.add_argument("--search-steps", type=int, default=None,
-                   help="ae: steps of the code search per pattern, as /encode takes them (default: sewingldm reconstruct's, 200; 0: the encoder's codes)")
+                   help="ae: steps of the code search per pattern, as /encode takes them (default: sewingldm reconstruct's, 400; 0: the encoder's codes)")
     p.add_argument("--move-steps", type=int, default=None,
                    help="ae: moves of one code value after the search, as sewingldm reconstruct takes them (default: 2 a search step, at most 400)")
     p.add_argument("--rounding-steps", type=int, default=0,

@@ -12,7 +12,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 
-from .inference.code_search import OFFLINE_SEARCH_STEPS, default_move_steps
+from .inference.code_search import OFFLINE_SEARCH_STEPS, move_steps_for
 from .pattern.compare import compare_patterns
 from .pattern.render import VIEWS, render_png, render_svg
 from .pattern.representation import RepresentationError, decode_pattern, encode_pattern
@@ -96,7 +96,7 @@ def cmd_reconstruct(args) -> int:
     except ModelUnavailable as error:
         print(f"cannot load the auto-encoder: {error}", file=sys.stderr)
         return 2
-    move_steps = default_move_steps(args.search_steps) if args.move_steps is None else args.move_steps
+    move_steps = move_steps_for(args.search_steps, args.move_steps)
     try:
         runtime.check_search(args.search_steps, args.rounding_steps, move_steps)
     except (ValueError, ModelUnavailable) as error:

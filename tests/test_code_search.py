@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from service.inference.code_search import (CodeDescent, default_move_steps, descend_by_moves, kept_steps, quantize,
-                                          round_in_stages, search_codes)
+from service.inference.code_search import (CodeDescent, default_move_steps, descend_by_moves, kept_steps,
+                                          move_steps_for, quantize, round_in_stages, search_codes)
 
 LEVELS = 2
 
@@ -180,6 +180,7 @@ def test_the_kept_candidates_and_the_default_moves_scale_with_the_search():
     assert kept_steps(200) == (25, 50, 75, 100, 125, 150, 175)
     assert default_move_steps(0) == 0 and default_move_steps(50) == 100
     assert default_move_steps(200) == default_move_steps(400) == 400  # MAX_MOVE_STEPS: more moves stall
+    assert move_steps_for(400, None) == 400 and move_steps_for(400, 0) == 0 and move_steps_for(50, 7) == 7
 
 
 def test_the_manifest_key_of_an_evaluation_names_what_differs_from_the_default():

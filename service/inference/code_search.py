@@ -66,6 +66,11 @@ def default_move_steps(search_steps: int) -> int:
     return min(MOVES_PER_SEARCH_STEP * max(search_steps, 0), MAX_MOVE_STEPS)
 
 
+def move_steps_for(search_steps: int, given: int | None) -> int:
+    """The moves an offline command takes: those it was given (`--move-steps`), else `default_move_steps`."""
+    return default_move_steps(search_steps) if given is None else given
+
+
 def kept_steps(steps: int) -> tuple[int, ...]:
     """The steps of a search of `steps` after which its best codes are kept as candidates: every KEEP_EVERY, or half
     of them for a search shorter than twice that (50 steps: 25, as before session 36)."""
